@@ -1,0 +1,52 @@
+// One metering land of the ISA spool, Eq. (2), and orifice flow, Eq. (3)-(4). RT-safe.
+//
+// Raw area of a land as a function of its opening x (spool travel in the direction that opens
+// it):
+//   leakage  x <= x_t:        A = gamma exp(k x),  gamma = (w1/k) exp(-k x_t)     (Eq. 2a)
+//   linear   x_t < x <= x_b:  A = w1 (x - x_ol)      (A_t = -w1 x_ol)            (Eq. 2b)
+//   dual gain x > x_b:        A = w1 (x_b - x_ol) + r w1 (x - x_b),  r = 2.5
+// with k = 1/(x_t - x_ol), so area and slope are continuous at x_t. The valve body's series
+// orifice A_sat saturates the effective area over the whole range (Eq. 2c), keeping it
+// continuous:  A_eff = A A_sat / sqrt(A^2 + A_sat^2).
+#pragma once
+
+#include "isa/plant/parameters.hpp"
+
+namespace isa::plant {
+
+class SpoolLand {
+ public:
+  explicit SpoolLand(const LandParams& params);
+
+  // Effective area including the series body orifice (Eq. 2a-c) [m^2].
+  double area_m2(double opening_m) const;
+  // Area of the metering edge alone, without the series orifice [m^2].
+  double edge_area_m2(double opening_m) const;
+  // d(area_m2)/d(opening) [m^2/m], used by the controller's gain linearisation.
+  double area_gradient_m2_m(double opening_m) const;
+
+  const LandParams& params() const { return params_; }
+
+ private:
+  LandParams params_;
+  double leakage_exponent_1_m_;  // k
+  double area_at_leakage_breakpoint_m2_;  // w1 / k
+  double saturation_area_sq_m4_;
+};
+
+// Turbulent orifice flow Q = kv A sign(dP) sqrt(|dP|) (Eq. 3-4). Below the laminar transition
+// pressure dP_t the sqrt law's infinite slope is replaced by the odd cubic
+// Q = kv A sqrt(dP_t) (5u - u^3)/4, u = dP/dP_t, which matches value and slope at |dP| = dP_t.
+class Orifice {
+ public:
+  Orifice(double flow_constant, double laminar_transition_pressure_Pa);
+  // Flow [m^3/s] through `area_m2` for a pressure drop `dp_Pa` (positive: flow forward).
+  double flow_m3_s(double area_m2, double dp_Pa) const;
+
+ private:
+  double kv_;
+  double transition_Pa_;
+  double sqrt_transition_;
+};
+
+}  // namespace isa::plant

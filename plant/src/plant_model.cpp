@@ -1,0 +1,164 @@
+#include "isa/plant/plant_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "isa/plant/parameter_file.hpp"
+
+namespace isa::plant {
+namespace {
+
+const PlantParams& validated(const PlantParams& params) {
+  validate(params);
+  return params;
+}
+
+double piston_side_mass(const LoadParams& load) {
+  return load.compliance.enabled ? load.compliance.piston_mass_kg : load.mass_kg;
+}
+
+}  // namespace
+
+PlantModel::PlantModel(const PlantParams& params)
+    : params_(validated(params)),
+      land_a_(params.valve.land_a),
+      land_b_(params.valve.land_b),
+      land_c_(params.valve.land_c),
+      land_d_(params.valve.land_d),
+      orifice_(params.fluid.flow_constant(), params.fluid.laminar_transition_pressure_Pa),
+      area_1_(params.geometry.piston_area_m2()),
+      area_2_(params.geometry.annulus_area_m2()),
+      piston_side_mass_(piston_side_mass(params.load)),
+      load_side_mass_(params.load.mass_kg - (params.load.compliance.enabled ? piston_side_mass_ : 0.0)),
+      friction_(params.friction, piston_side_mass_),
+      end_stop_damping_N_s_m_(2.0 * params.end_stops.damping_ratio *
+                              std::sqrt(params.end_stops.stiffness_N_m * piston_side_mass_)) {}
+
+double PlantModel::end_stop_force_N(double y, double v) const {
+  const double k = params_.end_stops.stiffness_N_m;
+  const double c = end_stop_damping_N_s_m_;
+  // A stop pushes, never pulls: the damped contact force is clipped at zero on rebound.
+  if (y < 0.0) return std::max(0.0, -k * y - c * v);
+  const double over = y - params_.geometry.stroke_m;
+  if (over > 0.0) return -std::max(0.0, k * over + c * v);
+  return 0.0;
+}
+
+StateVector PlantModel::derivatives(const StateVector& x, const PlantInputs& u,
+                                    PlantSignals* signals) const {
+  const FluidParams& fluid = params_.fluid;
+  const ServovalveParams& valve = params_.valve;
+  const double y = x[kPistonPosition];
+  const double v = x[kPistonVelocity];
+  const double p1 = x[kChamberPressure1];
+  const double p2 = x[kChamberPressure2];
+  const double xs = x[kSpoolPosition];
+  const double vs = x[kSpoolVelocity];
+  StateVector dx;
+
+  // Eq. (1): second-order spool dynamics, spool velocity saturated at R_lim.
+  const double wn = valve.natural_frequency_rad_s;
+  double spool_acc = wn * wn * (u.spool_demand_m - xs) - 2.0 * valve.damping_ratio * wn * vs;
+  if ((vs >= valve.rate_limit_m_s && spool_acc > 0.0) ||
+      (vs <= -valve.rate_limit_m_s && spool_acc < 0.0)) {
+    spool_acc = 0.0;
+  }
+
+  // Eq. (2)-(4): positive spool opens d (supply->1) and a (2->return).
+  const double ps = u.supply_pressure_Pa;
+  const double pr = fluid.return_pressure_Pa;
+  const double q1 = orifice_.flow_m3_s(land_d_.area_m2(xs), ps - p1) -
+                    orifice_.flow_m3_s(land_c_.area_m2(-xs), p1 - pr);
+  const double q2 = orifice_.flow_m3_s(land_b_.area_m2(-xs), ps - p2) -
+                    orifice_.flow_m3_s(land_a_.area_m2(xs), p2 - pr);
+  const double crack = params_.relief.cracking_pressure_Pa;
+  const double relief1 = p1 > crack ? params_.relief.flow_gain_m3_s_Pa * (p1 - crack) : 0.0;
+  const double relief2 = p2 > crack ? params_.relief.flow_gain_m3_s_Pa * (p2 - crack) : 0.0;
+
+  // Eq. (5): chamber continuity; volumes never shrink below a tenth of the dead volume even
+  // with the piston pressed into a stop.
+  const GeometryParams& g = params_.geometry;
+  const double v1 = std::max(g.dead_volume_1_m3 + area_1_ * y, 0.1 * g.dead_volume_1_m3);
+  const double v2 = std::max(g.dead_volume_2_m3 + area_2_ * (g.stroke_m - y), 0.1 * g.dead_volume_2_m3);
+  const double beta = fluid.bulk_modulus_Pa;
+  const double inflow1 = q1 - relief1;
+  const double inflow2 = q2 - relief2;
+  double dp1 = beta / v1 * (inflow1 - area_1_ * v);
+  double dp2 = beta / v2 * (inflow2 + area_2_ * v);
+  if (p1 <= fluid.cavitation_pressure_Pa && dp1 < 0.0) dp1 = 0.0;
+  if (p2 <= fluid.cavitation_pressure_Pa && dp2 < 0.0) dp2 = 0.0;
+
+  // Eq. (6)-(7).
+  const Friction::Result friction = friction_.evaluate(v, x[kFrictionDeflection]);
+  const double hydraulic = p1 * area_1_ - p2 * area_2_;
+  const double stop = end_stop_force_N(y, v);
+  double rod_force = 0.0;
+  double piston_acc = 0.0;
+  double load_acc = 0.0;
+  if (params_.load.compliance.enabled) {
+    const SeriesComplianceParams& c = params_.load.compliance;
+    rod_force = c.stiffness_N_m * (y - x[kLoadPosition]) + c.damping_N_s_m * (v - x[kLoadVelocity]);
+    piston_acc = (hydraulic - friction.force_N + stop - rod_force) / piston_side_mass_;
+    load_acc = (rod_force - u.external_force_N) / load_side_mass_;
+    dx[kLoadPosition] = x[kLoadVelocity];
+  } else {
+    piston_acc = (hydraulic - friction.force_N + stop - u.external_force_N) / piston_side_mass_;
+    load_acc = piston_acc;
+    rod_force = hydraulic - friction.force_N + stop;
+    dx[kLoadPosition] = v;
+  }
+
+  dx[kPistonPosition] = v;
+  dx[kPistonVelocity] = piston_acc;
+  dx[kLoadVelocity] = load_acc;
+  dx[kChamberPressure1] = dp1;
+  dx[kChamberPressure2] = dp2;
+  dx[kSpoolPosition] = vs;
+  dx[kSpoolVelocity] = spool_acc;
+  dx[kFrictionDeflection] = friction.deflection_rate_m_s;
+  dx[kOilDelivered1] = std::exp(p1 / beta) * inflow1;
+  dx[kOilDelivered2] = std::exp(p2 / beta) * inflow2;
+
+  if (signals != nullptr) {
+    *signals = PlantSignals{v1,        v2,         q1,   q2,        relief1,   relief2,
+                            hydraulic, friction.force_N, stop, rod_force, piston_acc, load_acc};
+  }
+  return dx;
+}
+
+void PlantModel::project(StateVector& x) const {
+  const double bound = friction_.max_deflection_m();
+  x[kFrictionDeflection] = std::clamp(x[kFrictionDeflection], -bound, bound);
+  const double rate = params_.valve.rate_limit_m_s;
+  x[kSpoolVelocity] = std::clamp(x[kSpoolVelocity], -rate, rate);
+  const double floor = params_.fluid.cavitation_pressure_Pa;
+  x[kChamberPressure1] = std::max(x[kChamberPressure1], floor);
+  x[kChamberPressure2] = std::max(x[kChamberPressure2], floor);
+}
+
+double PlantModel::leakage_equilibrium_pressure_Pa(int chamber) const {
+  const SpoolLand& in = chamber == 1 ? land_d_ : land_b_;
+  const SpoolLand& out = chamber == 1 ? land_c_ : land_a_;
+  const double ps = params_.fluid.supply_pressure_Pa;
+  const double pr = params_.fluid.return_pressure_Pa;
+  double lo = pr;
+  double hi = ps;
+  for (int i = 0; i < 200; ++i) {  // bisection: net inflow decreases with pressure
+    const double p = 0.5 * (lo + hi);
+    const double net = orifice_.flow_m3_s(in.area_m2(0.0), ps - p) -
+                       orifice_.flow_m3_s(out.area_m2(0.0), p - pr);
+    (net > 0.0 ? lo : hi) = p;
+  }
+  return 0.5 * (lo + hi);
+}
+
+StateVector PlantModel::rest_state(double position_m) const {
+  StateVector x = StateVector::Zero();
+  x[kPistonPosition] = position_m;
+  x[kLoadPosition] = position_m;
+  x[kChamberPressure1] = leakage_equilibrium_pressure_Pa(1);
+  x[kChamberPressure2] = leakage_equilibrium_pressure_Pa(2);
+  return x;
+}
+
+}  // namespace isa::plant

@@ -1,0 +1,4 @@
+add_subdirectory(demo)
+if(ISA_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
