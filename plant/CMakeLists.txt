@@ -5,6 +5,7 @@ add_library(isa_plant
   src/parameter_file.cpp
   src/spool_land.cpp
   src/friction.cpp
+  src/spool_dynamics.cpp
   src/plant_model.cpp
   src/transport_delay.cpp
   src/sensor_model.cpp

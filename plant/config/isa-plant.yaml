@@ -18,7 +18,7 @@ fluid:
   bulk_modulus_Pa: 1.2e9        # [assumed] beta_e (studies use 50% and 150%)
   density_kg_m3: 860.0          # [assumed] mineral oil
   orifice_coefficient: 0.61     # [assumed] C; kv = C sqrt(2/rho) = 0.0294 [derived]
-  laminar_transition_pressure_Pa: 1.0e5  # [assumed] orifice law is linearised below 1 bar
+  laminar_transition_pressure_Pa: 2.0e5  # [assumed] orifice law blends to laminar below 2 bar
   cavitation_pressure_Pa: 0.05e5         # [assumed] chamber pressure floor (absolute)
 
 relief:
@@ -86,7 +86,7 @@ load:
     piston_mass_kg: 0.3            # [assumed] piston + rod, actuator side of the spring
 
 end_stops:                         # at 0 and stroke_m
-  stiffness_N_m: 2.0e9             # [assumed] stiff: 3.6 um under the 7.26 kN stall force
+  stiffness_N_m: 1.0e9             # [assumed] stiff: 7.3 um under the 7.26 kN stall force
   damping_ratio: 0.7               # [assumed] with the piston-side mass
 
 sensors:                           # Table 4
@@ -119,4 +119,4 @@ sensors:                           # Table 4
 
 integration:
   control_period_s: 100.0e-6       # [paper] 10 kHz loops
-  substeps: 5                      # RK4 steps per period (see plant/include/isa/plant/rk4.hpp)
+  substeps: 4                      # RK4 steps per period (see plant/include/isa/plant/rk4.hpp)

@@ -1,7 +1,8 @@
 #include "isa/config/field_visitor.hpp"
 
+#include <array>
+#include <charconv>
 #include <cmath>
-#include <sstream>
 
 namespace isa::config {
 namespace {
@@ -21,10 +22,10 @@ ConfigError::ConfigError(const std::vector<std::string>& problems)
     : std::runtime_error(join_lines(problems)), problems_(problems) {}
 
 std::string format_number(double value) {
-  std::ostringstream out;
-  out.precision(6);
-  out << value;
-  return out.str();
+  // Shortest text that reads back as the same double: messages show the exact value.
+  std::array<char, 32> buffer{};
+  const auto result = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);
+  return std::string(buffer.data(), result.ptr);
 }
 
 std::string format_range(Range range) {

@@ -97,9 +97,7 @@ void describe(PlantParams& p, FieldVisitor& v) {
     auto& s = p.sensors;
     v.flag("ideal", s.ideal);
     v.flag("noise_enabled", s.noise_enabled);
-    int seed = static_cast<int>(s.noise_seed);
-    v.integer("noise_seed", seed, {0.0, 2147483647.0});
-    s.noise_seed = static_cast<unsigned>(seed);
+    v.integer("noise_seed", s.noise_seed, {0.0, 2147483647.0});
     v.number("position_rate_hz", s.position_rate_hz, {1.0, 1e6});
     v.number("position_resolution_m", s.position_resolution_m, {1e-9, 1e-3});
     v.number("position_noise_std_m", s.position_noise_std_m, {0.0, 1e-3});

@@ -13,6 +13,13 @@ const PlantParams& validated(const PlantParams& params) {
   return params;
 }
 
+// exp(r) for the small r = P/beta of a liquid: a degree-7 Taylor series (relative error below
+// 3e-13 for |r| < 0.1) is several times cheaper than std::exp and runs twice per derivative.
+double liquid_density_ratio(double r) {
+  if (std::abs(r) >= 0.1) return std::exp(r);
+  return 1.0 + r * (1.0 + r * (1.0 / 2 + r * (1.0 / 6 + r * (1.0 / 24 + r * (1.0 / 120 + r * (1.0 / 720 + r / 5040))))));
+}
+
 double piston_side_mass(const LoadParams& load) {
   return load.compliance.enabled ? load.compliance.piston_mass_kg : load.mass_kg;
 }
@@ -116,8 +123,8 @@ StateVector PlantModel::derivatives(const StateVector& x, const PlantInputs& u,
   dx[kSpoolPosition] = vs;
   dx[kSpoolVelocity] = spool_acc;
   dx[kFrictionDeflection] = friction.deflection_rate_m_s;
-  dx[kOilDelivered1] = std::exp(p1 / beta) * inflow1;
-  dx[kOilDelivered2] = std::exp(p2 / beta) * inflow2;
+  dx[kOilDelivered1] = liquid_density_ratio(p1 / beta) * inflow1;
+  dx[kOilDelivered2] = liquid_density_ratio(p2 / beta) * inflow2;
 
   if (signals != nullptr) {
     *signals = PlantSignals{v1,        v2,         q1,   q2,        relief1,   relief2,

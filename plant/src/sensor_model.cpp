@@ -13,7 +13,7 @@ SensorModel::SensorModel(const SensorParams& params, double stroke_m, double con
                                         : std::max<std::uint64_t>(
                                               1, static_cast<std::uint64_t>(std::lround(
                                                      1.0 / (params.position_rate_hz * control_period_s))))),
-      rng_(params.noise_seed) {}
+      rng_(static_cast<std::uint64_t>(params.noise_seed)) {}
 
 double SensorModel::noise(double std_dev) {
   if (!params_.noise_enabled || params_.ideal || std_dev == 0.0) return 0.0;
@@ -31,15 +31,16 @@ SensorModel::Reading SensorModel::adc(const AnalogChannelParams& c, double value
   const double levels = std::ldexp(1.0, c.bits) - 1.0;
   const double step = (c.max - c.min) / levels;
   const double code = std::clamp(std::round((noisy - c.min) / step), 0.0, levels);
-  return {c.min + code * step, noisy <= c.min || noisy >= c.max};
+  return {c.min + code * step, code == 0.0 || code == levels};  // the reading sits at an end
 }
 
 SensorModel::Reading SensorModel::encoder(double position_m) {
   if (params_.ideal) return {position_m, false};
   const double noisy = position_m + noise(params_.position_noise_std_m);
   const double res = params_.position_resolution_m;
-  const double counts = std::clamp(std::round(noisy / res), 0.0, std::round(stroke_m_ / res));
-  return {counts * res, noisy <= 0.0 || noisy >= stroke_m_};
+  const double full_scale = std::round(stroke_m_ / res);
+  const double counts = std::clamp(std::round(noisy / res), 0.0, full_scale);
+  return {counts * res, counts == 0.0 || counts == full_scale};
 }
 
 void SensorModel::sample(const SensedQuantities& q, std::uint64_t period, double time_s,

@@ -9,6 +9,7 @@ namespace isa::plant {
 
 SimulatedPlant::SimulatedPlant(const PlantParams& params, double initial_position_m)
     : model_(params),
+      spool_(params.valve, 0.5 * params.integration.control_period_s / params.integration.substeps),
       delay_(params.valve.delay_s, params.integration.control_period_s, params.integration.substeps),
       sensors_(params.sensors, params.geometry.stroke_m, params.integration.control_period_s),
       period_s_(params.integration.control_period_s),
@@ -30,7 +31,7 @@ void SimulatedPlant::advance() {
   const double h = period_s_ / substeps_;
   for (int i = 0; i < substeps_; ++i) {
     inputs_.spool_demand_m = delay_.delayed(i);
-    rk4_step(model_, state_, inputs_, h);
+    rk4_step(model_, spool_, state_, inputs_, h);
   }
   ++period_;
   sample_sensors();

@@ -11,23 +11,6 @@ SpoolLand::SpoolLand(const LandParams& params)
                                      (params.leakage_breakpoint_m - params.overlap_m)),
       saturation_area_sq_m4_(params.saturation_area_m2 * params.saturation_area_m2) {}
 
-double SpoolLand::edge_area_m2(double x) const {
-  const LandParams& p = params_;
-  if (x <= p.leakage_breakpoint_m) {
-    // Eq. (2a), written as (w1/k) exp(k (x - x_t)). Far closed, the area underflows to zero.
-    const double exponent = leakage_exponent_1_m_ * (x - p.leakage_breakpoint_m);
-    return exponent < -60.0 ? 0.0 : area_at_leakage_breakpoint_m2_ * std::exp(exponent);
-  }
-  if (x <= p.dual_gain_breakpoint_m) return p.area_gradient_m2_m * (x - p.overlap_m);  // Eq. (2b)
-  return p.area_gradient_m2_m *
-         ((p.dual_gain_breakpoint_m - p.overlap_m) + p.gain_ratio * (x - p.dual_gain_breakpoint_m));
-}
-
-double SpoolLand::area_m2(double x) const {
-  const double a = edge_area_m2(x);
-  return a * params_.saturation_area_m2 / std::sqrt(a * a + saturation_area_sq_m4_);  // Eq. (2c)
-}
-
 double SpoolLand::area_gradient_m2_m(double x) const {
   const LandParams& p = params_;
   const double a = edge_area_m2(x);
@@ -46,11 +29,5 @@ Orifice::Orifice(double flow_constant, double laminar_transition_pressure_Pa)
     : kv_(flow_constant),
       transition_Pa_(laminar_transition_pressure_Pa),
       sqrt_transition_(std::sqrt(laminar_transition_pressure_Pa)) {}
-
-double Orifice::flow_m3_s(double area_m2, double dp_Pa) const {
-  if (std::abs(dp_Pa) >= transition_Pa_) return kv_ * area_m2 * std::copysign(std::sqrt(std::abs(dp_Pa)), dp_Pa);
-  const double u = dp_Pa / transition_Pa_;
-  return kv_ * area_m2 * sqrt_transition_ * (5.0 * u - u * u * u) * 0.25;
-}
 
 }  // namespace isa::plant

@@ -47,12 +47,22 @@ void YamlLoader::end_section() {
 
 void YamlLoader::report_unknown_keys(const Frame& frame) {
   if (!frame.node.IsDefined() || !frame.node.IsMap()) return;
+  const std::string where = frame.path.empty() ? "the top level" : frame.path;
+  std::vector<std::string> names;
   for (const auto& entry : frame.node) {
-    const auto name = entry.first.as<std::string>();
+    if (!entry.first.IsScalar()) {
+      problem(where + " has a key that is not a plain name");
+      continue;
+    }
+    const std::string name = entry.first.Scalar();
+    const std::string full = frame.path.empty() ? name : frame.path + "." + name;
+    if (std::find(names.begin(), names.end(), name) != names.end()) {
+      problem(full + " is given more than once");  // yaml-cpp would silently keep the first
+    }
+    names.push_back(name);
     if (std::find(frame.seen.begin(), frame.seen.end(), name) == frame.seen.end()) {
       std::string known;
       for (const auto& k : frame.seen) known += (known.empty() ? "" : ", ") + k;
-      const std::string full = frame.path.empty() ? name : frame.path + "." + name;
       problem(full + " is not a known key (known here: " + known + ")");
     }
   }

@@ -269,7 +269,7 @@ TEST(ParameterFileErrors, NonFiniteValueNamesKeyAndSaysNotFinite) {
     EXPECT_TRUE(Contains(problem, "valve.natural_frequency_rad_s"));
     EXPECT_TRUE(Contains(problem, spelled));
     EXPECT_TRUE(Contains(problem, "not finite"));
-    EXPECT_TRUE(Contains(problem, "[10, 100000]"));
+    EXPECT_TRUE(Contains(problem, "[10, 1e+05]"));
   }
 }
 
@@ -404,7 +404,7 @@ TEST(ParameterFileErrors, CrossFieldRulesNameBothFields) {
        {"valve", "land_c"},
        "dual_gain_breakpoint_m",
        0.7e-3,
-       {"valve.land_c.dual_gain_breakpoint_m", "valve.spool_range_m", "0.0007"}},
+       {"valve.land_c.dual_gain_breakpoint_m", "valve.spool_range_m", "7e-04"}},
       {"rod as wide as piston",
        {"geometry"},
        "rod_diameter_m",
@@ -503,7 +503,7 @@ TEST(ParameterFileErrors, NonMapDocumentIsRejected) {
 //
 // A duplicate key silently overrides: yaml-cpp keeps both pairs, operator[] returns the first,
 // and report_unknown_keys() only checks membership, so the second value is ignored.
-TEST(ParameterFileErrors, DISABLED_DuplicateKeyIsAnError) {
+TEST(ParameterFileErrors, DuplicateKeyIsAnError) {
   std::string text = read_text(kShippedPath);
   const std::size_t at = text.find("  damping_ratio: 0.7 ");
   ASSERT_NE(at, std::string::npos);
@@ -514,7 +514,7 @@ TEST(ParameterFileErrors, DISABLED_DuplicateKeyIsAnError) {
 
 // A non-scalar map key makes report_unknown_keys() throw YAML::TypedBadConversion (from
 // entry.first.as<std::string>()) instead of a ConfigError naming the file.
-TEST(ParameterFileErrors, DISABLED_ComplexKeyIsAConfigError) {
+TEST(ParameterFileErrors, ComplexKeyIsAConfigError) {
   const std::string path = write_temp(read_text(kShippedPath) + "? [a, b]\n: 1\n");
   const std::string problem = load_single_problem(path);
   EXPECT_TRUE(Contains(problem, path));
@@ -530,7 +530,7 @@ TEST(ParameterFileValidate, NonFiniteFieldIsNamed) {
   ASSERT_EQ(problems.size(), 1u) << ::testing::PrintToString(problems);
   EXPECT_TRUE(Contains(problems[0], "valve.natural_frequency_rad_s"));
   EXPECT_TRUE(Contains(problems[0], "nan"));
-  EXPECT_TRUE(Contains(problems[0], "[10, 100000]"));
+  EXPECT_TRUE(Contains(problems[0], "[10, 1e+05]"));
   EXPECT_TRUE(Contains(problems[0], "plant parameters"));
 }
 

@@ -136,7 +136,8 @@ TEST_P(EndStops, HoldAtFullSpeedWithoutTunnelling) {
   plant.apply_valve_command(sign * params.valve.spool_range_m);
   double peak_speed = 0.0;
   double worst_penetration = 0.0;
-  run(plant, periods_for(0.3), [&](const SimulatedPlant& p) {
+  // 0.5 s: the compliance scenario's load rings on its lightly damped spring for a while.
+  run(plant, periods_for(0.5), [&](const SimulatedPlant& p) {
     const double y = p.state()[kPistonPosition];
     peak_speed = std::max(peak_speed, std::abs(p.state()[kPistonVelocity]));
     worst_penetration = std::max({worst_penetration, -y, y - stroke});

@@ -265,7 +265,7 @@ TEST(SensorModelSaturation, PositionBitIsHeldWithThePositionReading) {
 // The header (sensor_frame.hpp) says a bit is set "when the reading sits at an end of its
 // range"; sensor_model.cpp decides from the unquantised value instead, so an input within half
 // a step of an end reads exactly full scale (or min) with the bit clear.
-TEST(SensorModelSaturation, DISABLED_BitSetExactlyWhenReadingAtRangeEnd) {
+TEST(SensorModelSaturation, BitSetExactlyWhenReadingAtRangeEnd) {
   SensorModel model(default_sensors(), kStroke, kPeriod);
   const double step = 200e5 / 4095.0;
   SensedQuantities q = inside();

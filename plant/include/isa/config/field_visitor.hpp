@@ -37,7 +37,7 @@ class ConfigError : public std::runtime_error {
   std::vector<std::string> problems_;
 };
 
-// Formats a range as "[min, max]" with enough digits to be exact for typical values.
+// Formats a range as "[min, max]"; numbers in their shortest exact form.
 std::string format_range(Range range);
 std::string format_number(double value);
 // "<key> = <value> is outside the allowed range [min, max]"

@@ -25,7 +25,7 @@ struct FluidParams {
   double orifice_coefficient = 0.61;  // C in Eq. (4)
   // Orifice flow is turbulent (sqrt) above this pressure drop and blends into a laminar
   // (linear) law below it, so dQ/dP stays finite at dP = 0.
-  double laminar_transition_pressure_Pa = 1e5;
+  double laminar_transition_pressure_Pa = 2e5;
   // Chamber pressures do not fall below this (cavitation / gas release); absolute.
   double cavitation_pressure_Pa = 0.05e5;
 
@@ -83,7 +83,7 @@ struct LoadParams {
 };
 
 struct EndStopParams {
-  double stiffness_N_m = 2e9;
+  double stiffness_N_m = 1e9;
   double damping_ratio = 0.7;  // relative to the piston-side mass
 };
 
@@ -99,7 +99,7 @@ struct SensorParams {
   // Ideal: every channel at the control rate, no quantisation, no noise, no range limits.
   bool ideal = false;
   bool noise_enabled = false;
-  unsigned noise_seed = 1;
+  int noise_seed = 1;
   double position_rate_hz = 1000.0;    // absolute encoder
   double position_resolution_m = 1e-6;
   double position_noise_std_m = 0.0;   // added before quantisation
@@ -111,7 +111,7 @@ struct SensorParams {
 
 struct IntegrationParams {
   double control_period_s = 100e-6;
-  int substeps = 5;  // RK4 steps per control period
+  int substeps = 4;  // RK4 steps per control period
 };
 
 struct PlantParams {

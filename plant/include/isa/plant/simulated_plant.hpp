@@ -11,6 +11,7 @@
 #include "isa/plant/actuator_backend.hpp"
 #include "isa/plant/plant_model.hpp"
 #include "isa/plant/sensor_model.hpp"
+#include "isa/plant/spool_dynamics.hpp"
 #include "isa/plant/transport_delay.hpp"
 
 namespace isa::plant {
@@ -39,6 +40,7 @@ class SimulatedPlant final : public ActuatorBackend {
   void sample_sensors();
 
   PlantModel model_;
+  SpoolDynamics spool_;  // built for half a sub-step (RK4 stage spacing)
   TransportDelay delay_;
   SensorModel sensors_;
   double period_s_;

@@ -10,6 +10,8 @@
 // continuous:  A_eff = A A_sat / sqrt(A^2 + A_sat^2).
 #pragma once
 
+#include <cmath>
+
 #include "isa/plant/parameters.hpp"
 
 namespace isa::plant {
@@ -18,10 +20,24 @@ class SpoolLand {
  public:
   explicit SpoolLand(const LandParams& params);
 
-  // Effective area including the series body orifice (Eq. 2a-c) [m^2].
-  double area_m2(double opening_m) const;
+  // Effective area including the series body orifice (Eq. 2a-c) [m^2]. Inline: the plant
+  // evaluates four lands per derivative.
+  double area_m2(double opening_m) const {
+    const double a = edge_area_m2(opening_m);
+    return a * params_.saturation_area_m2 / std::sqrt(a * a + saturation_area_sq_m4_);  // Eq. (2c)
+  }
   // Area of the metering edge alone, without the series orifice [m^2].
-  double edge_area_m2(double opening_m) const;
+  double edge_area_m2(double x) const {
+    const LandParams& p = params_;
+    if (x <= p.leakage_breakpoint_m) {
+      // Eq. (2a), written as (w1/k) exp(k (x - x_t)). Far closed, the area underflows to zero.
+      const double exponent = leakage_exponent_1_m_ * (x - p.leakage_breakpoint_m);
+      return exponent < -60.0 ? 0.0 : area_at_leakage_breakpoint_m2_ * std::exp(exponent);
+    }
+    if (x <= p.dual_gain_breakpoint_m) return p.area_gradient_m2_m * (x - p.overlap_m);  // Eq. (2b)
+    return p.area_gradient_m2_m * ((p.dual_gain_breakpoint_m - p.overlap_m) +
+                                   p.gain_ratio * (x - p.dual_gain_breakpoint_m));
+  }
   // d(area_m2)/d(opening) [m^2/m], used by the controller's gain linearisation.
   double area_gradient_m2_m(double opening_m) const;
 
@@ -41,7 +57,13 @@ class Orifice {
  public:
   Orifice(double flow_constant, double laminar_transition_pressure_Pa);
   // Flow [m^3/s] through `area_m2` for a pressure drop `dp_Pa` (positive: flow forward).
-  double flow_m3_s(double area_m2, double dp_Pa) const;
+  double flow_m3_s(double area_m2, double dp_Pa) const {
+    if (std::abs(dp_Pa) >= transition_Pa_) {
+      return kv_ * area_m2 * std::copysign(std::sqrt(std::abs(dp_Pa)), dp_Pa);
+    }
+    const double u = dp_Pa / transition_Pa_;
+    return kv_ * area_m2 * sqrt_transition_ * (5.0 * u - u * u * u) * 0.25;
+  }
 
  private:
   double kv_;
