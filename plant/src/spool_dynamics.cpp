@@ -41,31 +41,29 @@ void SpoolDynamics::linear(double& x, double& v, double u, const Eigen::Matrix2d
 
 void SpoolDynamics::advance(double& x, double& v, double u) const {
   double remaining = step_s_;
+  bool released = false;  // just left the rate limit: rounding must not re-enter it
   for (int phase = 0; phase < 4 && remaining > 0.0; ++phase) {  // at most a few switches
     const double a = acceleration(x, v, u);
-    const bool saturated = std::abs(v) >= rate_limit_ && a * v > 0.0;
-    if (saturated) {
-      // Constant velocity until the unconstrained acceleration turns against it, at
-      // x = u - 2 zeta v / w.
+    if (!released && std::abs(v) >= rate_limit_ && a * v > 0.0) {
+      // Rate limited: constant velocity until the unconstrained acceleration turns against
+      // the motion, at x = u - 2 zeta v / w.
       v = std::copysign(rate_limit_, v);
-      const double t_exit = (u - 2.0 * zeta_ * v / wn_ - x) / v;
+      const double t_exit = std::max((u - 2.0 * zeta_ * v / wn_ - x) / v, 0.0);
       if (t_exit >= remaining) {
         x += v * remaining;
         return;
       }
-      const double t = std::max(t_exit, 0.0);
-      x += v * t;
-      remaining -= t;
-      continue;  // released: the linear phase takes over
-
+      x += v * t_exit;
+      remaining -= t_exit;
+      released = true;
+      continue;
     }
     double x1 = x;
     double v1 = v;
-    const bool whole_step = remaining == step_s_;
-    linear(x1, v1, u, whole_step ? phi_step_ : transition(remaining));
-    if (std::abs(v1) <= rate_limit_) {
+    linear(x1, v1, u, remaining == step_s_ ? phi_step_ : transition(remaining));
+    if (std::abs(v1) <= rate_limit_ || released) {
       x = x1;
-      v = v1;
+      v = std::clamp(v1, -rate_limit_, rate_limit_);
       return;
     }
     // Reaches the rate limit inside the step: locate the entry by the local cubic expansion
