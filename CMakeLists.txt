@@ -24,6 +24,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 
 add_subdirectory(plant)
+add_subdirectory(service)
 add_subdirectory(tools)
 if(ISA_BUILD_TESTS)
   enable_testing()

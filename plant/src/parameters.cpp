@@ -1,5 +1,6 @@
 #include "isa/plant/parameters.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -11,6 +12,14 @@ double GeometryParams::piston_area_m2() const {
 
 double GeometryParams::annulus_area_m2() const {
   return piston_area_m2() - std::numbers::pi / 4.0 * rod_diameter_m * rod_diameter_m;
+}
+
+double GeometryParams::volume_1_m3(double y) const {
+  return std::max(dead_volume_1_m3 + piston_area_m2() * y, 0.1 * dead_volume_1_m3);
+}
+
+double GeometryParams::volume_2_m3(double y) const {
+  return std::max(dead_volume_2_m3 + annulus_area_m2() * (stroke_m - y), 0.1 * dead_volume_2_m3);
 }
 
 double FluidParams::flow_constant() const {

@@ -82,11 +82,9 @@ StateVector PlantModel::derivatives(const StateVector& x, const PlantInputs& u,
   const double relief1 = p1 > crack ? params_.relief.flow_gain_m3_s_Pa * (p1 - crack) : 0.0;
   const double relief2 = p2 > crack ? params_.relief.flow_gain_m3_s_Pa * (p2 - crack) : 0.0;
 
-  // Eq. (5): chamber continuity; volumes never shrink below a tenth of the dead volume even
-  // with the piston pressed into a stop.
-  const GeometryParams& g = params_.geometry;
-  const double v1 = std::max(g.dead_volume_1_m3 + area_1_ * y, 0.1 * g.dead_volume_1_m3);
-  const double v2 = std::max(g.dead_volume_2_m3 + area_2_ * (g.stroke_m - y), 0.1 * g.dead_volume_2_m3);
+  // Eq. (5): chamber continuity.
+  const double v1 = params_.geometry.volume_1_m3(y);
+  const double v2 = params_.geometry.volume_2_m3(y);
   const double beta = fluid.bulk_modulus_Pa;
   const double inflow1 = q1 - relief1;
   const double inflow2 = q2 - relief2;

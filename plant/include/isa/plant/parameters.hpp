@@ -15,6 +15,10 @@ struct GeometryParams {
 
   double piston_area_m2() const;   // A1
   double annulus_area_m2() const;  // A2
+  // Chamber volumes at piston position y (Eq. 5): V1 = V01 + A1 y, V2 = V02 + A2 (L - y),
+  // floored at a tenth of the dead volume (a piston pressed into a stop).
+  double volume_1_m3(double y) const;
+  double volume_2_m3(double y) const;
 };
 
 struct FluidParams {
