@@ -2,7 +2,11 @@
 # No threads, no DDS, no clocks.
 add_library(isa_control
   src/nominal_model.cpp
-  src/state_estimator.cpp)
+  src/state_estimator.cpp
+  src/gain_inversion.cpp
+  src/boundary_layer.cpp
+  src/smc_tuning.cpp
+  src/sliding_mode_controller.cpp)
 add_library(isa::control ALIAS isa_control)
 set_target_properties(isa_control PROPERTIES EXPORT_NAME control OUTPUT_NAME isa_control)
 target_include_directories(isa_control PUBLIC

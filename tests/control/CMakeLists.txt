@@ -1,5 +1,7 @@
 # One binary for the controller suites; the closed-loop helpers live in support/.
 add_executable(isa_control_tests
-  state_estimator_test.cpp)
+  state_estimator_test.cpp
+  gain_inversion_test.cpp
+  boundary_layer_test.cpp)
 target_link_libraries(isa_control_tests PRIVATE isa::control GTest::gtest_main)
 gtest_discover_tests(isa_control_tests DISCOVERY_TIMEOUT 30)

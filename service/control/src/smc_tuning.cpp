@@ -1,0 +1,19 @@
+#include "isa/control/smc_tuning.hpp"
+
+namespace isa::control {
+
+void SmcTuning::describe(config::FieldVisitor& v) {
+  v.number("lambda_rad_s", lambda_rad_s, {1e-3, kMaxLambda_rad_s});
+  v.number("eta_m_s3", eta_m_s3, {0.0, 1e6});
+  v.number("gain_bound", gain_bound, {1.0, 10.0});
+  v.number("g_factor", g_factor, {0.0, 10.0});
+}
+
+void SmcTuning::validate() const {
+  SmcTuning copy = *this;
+  config::RangeValidator validator("smc tuning");
+  copy.describe(validator);
+  validator.throw_if_problems();
+}
+
+}  // namespace isa::control
