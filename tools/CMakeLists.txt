@@ -1,4 +1,7 @@
 add_subdirectory(demo)
+if(ISA_BUILD_TESTS OR ISA_BUILD_BENCHMARKS)
+  add_subdirectory(reference)
+endif()
 if(ISA_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

@@ -20,6 +20,7 @@ fluid:
   orifice_coefficient: 0.61     # [assumed] C; kv = C sqrt(2/rho) = 0.0294 [derived]
   laminar_transition_pressure_Pa: 2.0e5  # [assumed] orifice law blends to laminar below 2 bar
   cavitation_pressure_Pa: 0.05e5         # [assumed] chamber pressure floor (absolute)
+  gas_release_band_Pa: 1.0e5             # [assumed] beta_eff = beta (1 - exp(-(P - P_cav)/band))
 
 relief:
   cracking_pressure_Pa: 220.0e5  # [paper] Fig. 2 chamber relief valves

@@ -39,7 +39,8 @@ std::string format_range(Range range) {
 }
 
 std::string out_of_range(const std::string& key, double value, Range range) {
-  return key + " = " + format_number(value) + " is outside the allowed range " + format_range(range);
+  return key + " = " + format_number(value) + " is outside the allowed range " +
+         format_range(range);
 }
 
 std::string RangeValidator::key(std::string_view name) const {

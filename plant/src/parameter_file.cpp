@@ -53,6 +53,7 @@ void describe(PlantParams& p, FieldVisitor& v) {
     v.number("orifice_coefficient", f.orifice_coefficient, {0.1, 1.0});
     v.number("laminar_transition_pressure_Pa", f.laminar_transition_pressure_Pa, {1e2, 1e7});
     v.number("cavitation_pressure_Pa", f.cavitation_pressure_Pa, {0.0, 1e6});
+    v.number("gas_release_band_Pa", f.gas_release_band_Pa, {1e3, 1e7});
   });
   section(v, "relief", [&] {
     v.number("cracking_pressure_Pa", p.relief.cracking_pressure_Pa, {1e5, 1e8});
@@ -123,12 +124,14 @@ void check_cross_fields(const PlantParams& p, config::RangeValidator& out) {
                     format_number(p.geometry.piston_diameter_m));
   }
   if (p.fluid.return_pressure_Pa >= p.fluid.supply_pressure_Pa) {
-    out.add_problem("fluid.return_pressure_Pa = " + format_number(p.fluid.return_pressure_Pa) +
-                    " must be below fluid.supply_pressure_Pa = " +
-                    format_number(p.fluid.supply_pressure_Pa));
+    out.add_problem(
+        "fluid.return_pressure_Pa = " + format_number(p.fluid.return_pressure_Pa) +
+        " must be below fluid.supply_pressure_Pa = " + format_number(p.fluid.supply_pressure_Pa));
   }
-  const std::pair<const char*, const LandParams*> lands[] = {
-      {"a", &p.valve.land_a}, {"b", &p.valve.land_b}, {"c", &p.valve.land_c}, {"d", &p.valve.land_d}};
+  const std::pair<const char*, const LandParams*> lands[] = {{"a", &p.valve.land_a},
+                                                             {"b", &p.valve.land_b},
+                                                             {"c", &p.valve.land_c},
+                                                             {"d", &p.valve.land_d}};
   for (const auto& [name, land] : lands) {
     if (!(land->overlap_m < land->leakage_breakpoint_m &&
           land->leakage_breakpoint_m < land->dual_gain_breakpoint_m &&
@@ -154,10 +157,10 @@ void check_cross_fields(const PlantParams& p, config::RangeValidator& out) {
     }
   }
   if (p.load.compliance.enabled && p.load.compliance.piston_mass_kg >= p.load.mass_kg) {
-    out.add_problem("load.compliance.piston_mass_kg = " +
-                    format_number(p.load.compliance.piston_mass_kg) +
-                    " must be below load.mass_kg = " + format_number(p.load.mass_kg) +
-                    " (the load mass includes the piston)");
+    out.add_problem(
+        "load.compliance.piston_mass_kg = " + format_number(p.load.compliance.piston_mass_kg) +
+        " must be below load.mass_kg = " + format_number(p.load.mass_kg) +
+        " (the load mass includes the piston)");
   }
 }
 
@@ -184,7 +187,8 @@ PlantParams load_plant_params(const std::string& path) {
 
 std::string default_plant_param_path() {
   if (const char* env = std::getenv("ISA_PLANT_PARAMS"); env != nullptr && *env != '\0') return env;
-  const std::filesystem::path installed = std::filesystem::path(ISA_INSTALL_DATADIR) / "isa-plant.yaml";
+  const std::filesystem::path installed =
+      std::filesystem::path(ISA_INSTALL_DATADIR) / "isa-plant.yaml";
   if (std::filesystem::exists(installed)) return installed.string();
   return std::string(ISA_SOURCE_DIR) + "/plant/config/isa-plant.yaml";
 }

@@ -15,9 +15,12 @@ const PlantParams& validated(const PlantParams& params) {
 
 // exp(r) for the small r = P/beta of a liquid: a degree-7 Taylor series (relative error below
 // 3e-13 for |r| < 0.1) is several times cheaper than std::exp and runs twice per derivative.
-double liquid_density_ratio(double r) {
+double exp_small(double r) {
   if (std::abs(r) >= 0.1) return std::exp(r);
-  return 1.0 + r * (1.0 + r * (1.0 / 2 + r * (1.0 / 6 + r * (1.0 / 24 + r * (1.0 / 120 + r * (1.0 / 720 + r / 5040))))));
+  return 1.0 +
+         r * (1.0 +
+              r * (1.0 / 2 +
+                   r * (1.0 / 6 + r * (1.0 / 24 + r * (1.0 / 120 + r * (1.0 / 720 + r / 5040))))));
 }
 
 double piston_side_mass(const LoadParams& load) {
@@ -36,18 +39,47 @@ PlantModel::PlantModel(const PlantParams& params)
       area_1_(params.geometry.piston_area_m2()),
       area_2_(params.geometry.annulus_area_m2()),
       piston_side_mass_(piston_side_mass(params.load)),
-      load_side_mass_(params.load.mass_kg - (params.load.compliance.enabled ? piston_side_mass_ : 0.0)),
+      load_side_mass_(params.load.mass_kg -
+                      (params.load.compliance.enabled ? piston_side_mass_ : 0.0)),
       friction_(params.friction, piston_side_mass_),
       end_stop_damping_N_s_m_(2.0 * params.end_stops.damping_ratio *
                               std::sqrt(params.end_stops.stiffness_N_m * piston_side_mass_)) {}
 
+double PlantModel::bulk_modulus_factor(double pressure_Pa, double net_inflow_m3_s) const {
+  // 1 - exp(-u): proportional to the distance from the floor near it, so a draining chamber
+  // approaches the floor exponentially and never crosses it; 1 to 2e-16 from 36 bands up.
+  // Filling, the factor is at least kMinGasStiffness, so a chamber sitting on the floor (a
+  // solver may land exactly there) rises again as soon as oil flows in. Both branches vanish
+  // with the flow, so dP/dt stays continuous.
+  const FluidParams& f = params_.fluid;
+  const double u = (pressure_Pa - f.cavitation_pressure_Pa) / f.gas_release_band_Pa;
+  const double factor = u >= 36.0 ? 1.0 : (u <= 0.0 ? 0.0 : -std::expm1(-u));
+  return net_inflow_m3_s > 0.0 ? std::max(factor, kMinGasStiffness) : factor;
+}
+
+double PlantModel::oil_density_ratio(double pressure_Pa) const {
+  // rho(P)/rho0 = exp(integral dP / beta_eff(P)) = exp(P/beta) (1 - exp(-u))^(band/beta),
+  // normalised to the liquid's exp(P/beta) far above the band.
+  const FluidParams& f = params_.fluid;
+  const double beta = f.bulk_modulus_Pa;
+  const double u = (pressure_Pa - f.cavitation_pressure_Pa) / f.gas_release_band_Pa;
+  if (u >= 36.0) return exp_small(pressure_Pa / beta);
+  if (u <= 0.0) return 0.0;
+  return std::exp(pressure_Pa / beta + f.gas_release_band_Pa / beta * std::log(-std::expm1(-u)));
+}
+
 double PlantModel::end_stop_force_N(double y, double v) const {
   const double k = params_.end_stops.stiffness_N_m;
-  const double c = end_stop_damping_N_s_m_;
-  // A stop pushes, never pulls: the damped contact force is clipped at zero on rebound.
-  if (y < 0.0) return std::max(0.0, -k * y - c * v);
+  // The contact damping ramps in over the first kEndStopDampingRamp_m of penetration, so the
+  // force is continuous at contact (a step in it costs any fixed-step integrator accuracy).
+  // A stop pushes, never pulls: the force is clipped at zero on rebound.
+  const auto contact = [&](double penetration, double closing_speed) {
+    const double c = end_stop_damping_N_s_m_ * std::min(penetration / kEndStopDampingRamp_m, 1.0);
+    return std::max(0.0, k * penetration + c * closing_speed);
+  };
+  if (y < 0.0) return contact(-y, -v);
   const double over = y - params_.geometry.stroke_m;
-  if (over > 0.0) return -std::max(0.0, k * over + c * v);
+  if (over > 0.0) return -contact(over, v);
   return 0.0;
 }
 
@@ -88,10 +120,10 @@ StateVector PlantModel::derivatives(const StateVector& x, const PlantInputs& u,
   const double beta = fluid.bulk_modulus_Pa;
   const double inflow1 = q1 - relief1;
   const double inflow2 = q2 - relief2;
-  double dp1 = beta / v1 * (inflow1 - area_1_ * v);
-  double dp2 = beta / v2 * (inflow2 + area_2_ * v);
-  if (p1 <= fluid.cavitation_pressure_Pa && dp1 < 0.0) dp1 = 0.0;
-  if (p2 <= fluid.cavitation_pressure_Pa && dp2 < 0.0) dp2 = 0.0;
+  const double net1 = inflow1 - area_1_ * v;  // volume rate into chamber 1 net of its growth
+  const double net2 = inflow2 + area_2_ * v;
+  const double dp1 = beta * bulk_modulus_factor(p1, net1) / v1 * net1;
+  const double dp2 = beta * bulk_modulus_factor(p2, net2) / v2 * net2;
 
   // Eq. (6)-(7).
   const Friction::Result friction = friction_.evaluate(v, x[kFrictionDeflection]);
@@ -121,12 +153,13 @@ StateVector PlantModel::derivatives(const StateVector& x, const PlantInputs& u,
   dx[kSpoolPosition] = vs;
   dx[kSpoolVelocity] = spool_acc;
   dx[kFrictionDeflection] = friction.deflection_rate_m_s;
-  dx[kOilDelivered1] = liquid_density_ratio(p1 / beta) * inflow1;
-  dx[kOilDelivered2] = liquid_density_ratio(p2 / beta) * inflow2;
+  dx[kOilDelivered1] = oil_density_ratio(p1) * inflow1;
+  dx[kOilDelivered2] = oil_density_ratio(p2) * inflow2;
 
   if (signals != nullptr) {
-    *signals = PlantSignals{v1,        v2,         q1,   q2,        relief1,   relief2,
-                            hydraulic, friction.force_N, stop, rod_force, piston_acc, load_acc};
+    *signals = PlantSignals{v1,      v2,        q1,         q2,
+                            relief1, relief2,   hydraulic,  friction.force_N,
+                            stop,    rod_force, piston_acc, load_acc};
   }
   return dx;
 }
@@ -150,8 +183,8 @@ double PlantModel::leakage_equilibrium_pressure_Pa(int chamber) const {
   double hi = ps;
   for (int i = 0; i < 200; ++i) {  // bisection: net inflow decreases with pressure
     const double p = 0.5 * (lo + hi);
-    const double net = orifice_.flow_m3_s(in.area_m2(0.0), ps - p) -
-                       orifice_.flow_m3_s(out.area_m2(0.0), p - pr);
+    const double net =
+        orifice_.flow_m3_s(in.area_m2(0.0), ps - p) - orifice_.flow_m3_s(out.area_m2(0.0), p - pr);
     (net > 0.0 ? lo : hi) = p;
   }
   return 0.5 * (lo + hi);

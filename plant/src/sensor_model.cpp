@@ -9,10 +9,11 @@ namespace isa::plant {
 SensorModel::SensorModel(const SensorParams& params, double stroke_m, double control_period_s)
     : params_(params),
       stroke_m_(stroke_m),
-      position_decimation_(params.ideal ? 1
-                                        : std::max<std::uint64_t>(
-                                              1, static_cast<std::uint64_t>(std::lround(
-                                                     1.0 / (params.position_rate_hz * control_period_s))))),
+      position_decimation_(params.ideal
+                               ? 1
+                               : std::max<std::uint64_t>(
+                                     1, static_cast<std::uint64_t>(std::lround(
+                                            1.0 / (params.position_rate_hz * control_period_s))))),
       rng_(static_cast<std::uint64_t>(params.noise_seed)) {}
 
 double SensorModel::noise(double std_dev) {
@@ -52,7 +53,8 @@ void SensorModel::sample(const SensedQuantities& q, std::uint64_t period, double
     ++out.position_sample_count;
     saturated = position.saturated ? kSaturatedPosition : 0u;
   }
-  const auto take = [&](const AnalogChannelParams& c, double value, double& field, std::uint32_t bit) {
+  const auto take = [&](const AnalogChannelParams& c, double value, double& field,
+                        std::uint32_t bit) {
     const Reading r = adc(c, value);
     field = r.value;
     if (r.saturated) saturated |= bit;
@@ -61,8 +63,10 @@ void SensorModel::sample(const SensedQuantities& q, std::uint64_t period, double
   take(params_.force, q.rod_force_N, out.force_N, kSaturatedForce);
   take(params_.pressure, q.supply_pressure_Pa, out.supply_pressure_Pa, kSaturatedSupplyPressure);
   take(params_.pressure, q.return_pressure_Pa, out.return_pressure_Pa, kSaturatedReturnPressure);
-  take(params_.pressure, q.chamber_pressure_1_Pa, out.chamber_pressure_1_Pa, kSaturatedChamberPressure1);
-  take(params_.pressure, q.chamber_pressure_2_Pa, out.chamber_pressure_2_Pa, kSaturatedChamberPressure2);
+  take(params_.pressure, q.chamber_pressure_1_Pa, out.chamber_pressure_1_Pa,
+       kSaturatedChamberPressure1);
+  take(params_.pressure, q.chamber_pressure_2_Pa, out.chamber_pressure_2_Pa,
+       kSaturatedChamberPressure2);
   take(params_.motor_current, q.motor_current_A, out.motor_current_A, kSaturatedMotorCurrent);
   out.saturated = saturated;
   out.time_s = time_s;

@@ -10,11 +10,13 @@ namespace isa::plant {
 SimulatedPlant::SimulatedPlant(const PlantParams& params, double initial_position_m)
     : model_(params),
       spool_(params.valve, 0.5 * params.integration.control_period_s / params.integration.substeps),
-      delay_(params.valve.delay_s, params.integration.control_period_s, params.integration.substeps),
+      delay_(params.valve.delay_s, params.integration.control_period_s,
+             params.integration.substeps),
       sensors_(params.sensors, params.geometry.stroke_m, params.integration.control_period_s),
       period_s_(params.integration.control_period_s),
       substeps_(params.integration.substeps) {
-  const double start = initial_position_m >= 0.0 ? initial_position_m : 0.5 * params.geometry.stroke_m;
+  const double start =
+      initial_position_m >= 0.0 ? initial_position_m : 0.5 * params.geometry.stroke_m;
   state_ = model_.rest_state(start);
   inputs_.supply_pressure_Pa = params.fluid.supply_pressure_Pa;
   delay_.fill(0.0);
@@ -55,10 +57,10 @@ void SimulatedPlant::sample_sensors() {
   // Torque motor current: assumed proportional to the commanded spool position (the pilot
   // stage's current leads the spool; the paper gives no current model).
   const double current = command_m_ / p.valve.spool_range_m * p.sensors.motor_current.max;
-  const SensedQuantities q{state_[kPistonPosition],   state_[kSpoolPosition],
-                           signals.rod_force_N,       inputs_.supply_pressure_Pa,
+  const SensedQuantities q{state_[kPistonPosition],    state_[kSpoolPosition],
+                           signals.rod_force_N,        inputs_.supply_pressure_Pa,
                            p.fluid.return_pressure_Pa, state_[kChamberPressure1],
-                           state_[kChamberPressure2], current};
+                           state_[kChamberPressure2],  current};
   sensors_.sample(q, period_, time_s(), frame_);
 }
 

@@ -8,7 +8,8 @@ namespace isa::plant {
 
 TransportDelay::TransportDelay(double delay_s, double control_period_s, int substeps_per_period)
     : substeps_(substeps_per_period),
-      delay_substeps_(static_cast<int>(std::lround(delay_s / control_period_s * substeps_per_period))) {
+      delay_substeps_(
+          static_cast<int>(std::lround(delay_s / control_period_s * substeps_per_period))) {
   if (delay_substeps_ >= (kMaxPeriods - 1) * substeps_) {
     throw std::invalid_argument("valve.delay_s = " + std::to_string(delay_s) + " exceeds " +
                                 std::to_string(kMaxPeriods - 1) + " control periods");

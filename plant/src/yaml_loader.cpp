@@ -74,7 +74,8 @@ void YamlLoader::number(std::string_view name, double& value, Range range) {
   if (node == nullptr) return;
   double parsed = 0.0;
   if (!node->IsScalar() || !YAML::convert<double>::decode(*node, parsed)) {
-    problem(key(name) + " = '" + (node->IsScalar() ? node->Scalar() : std::string("<not a scalar>")) +
+    problem(key(name) + " = '" +
+            (node->IsScalar() ? node->Scalar() : std::string("<not a scalar>")) +
             "' is not a number (expected " + expected + ")");
     return;
   }
@@ -107,7 +108,8 @@ void YamlLoader::flag(std::string_view name, bool& value) {
   if (node == nullptr) return;
   bool parsed = false;
   if (!node->IsScalar() || !YAML::convert<bool>::decode(*node, parsed)) {
-    problem(key(name) + " = '" + (node->IsScalar() ? node->Scalar() : std::string("<not a scalar>")) +
+    problem(key(name) + " = '" +
+            (node->IsScalar() ? node->Scalar() : std::string("<not a scalar>")) +
             "' is not true or false");
     return;
   }

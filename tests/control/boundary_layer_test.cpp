@@ -27,7 +27,8 @@ TEST(BoundaryLayer, FollowsTheTwoBranchDynamicsForAKnownDesiredGain) {
     const double h = dt / 100.0;
     for (int j = 0; j < 100; ++j) {
       const auto f = [&](double p) { return VaryingBoundaryLayer::rate(p, k, lambda, b); };
-      const double k1 = f(phi), k2 = f(phi + 0.5 * h * k1), k3 = f(phi + 0.5 * h * k2), k4 = f(phi + h * k3);
+      const double k1 = f(phi), k2 = f(phi + 0.5 * h * k1), k3 = f(phi + 0.5 * h * k2),
+                   k4 = f(phi + h * k3);
       phi += h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
     }
     const double rate = VaryingBoundaryLayer::rate(layer.phi(), k, lambda, b);
@@ -48,7 +49,8 @@ TEST(BoundaryLayer, BranchesMatchTheirFormulas) {
   EXPECT_DOUBLE_EQ(VaryingBoundaryLayer::rate(4.0, k, lambda, b), -lambda * 4.0 / (b * b) + k / b);
   EXPECT_DOUBLE_EQ(VaryingBoundaryLayer::equilibrium(k, lambda, b), 3.0);
   // K-bar = K(x) - K(x_d) + lambda phi / B.
-  EXPECT_DOUBLE_EQ(VaryingBoundaryLayer::k_bar(900.0, k, lambda, 4.0, b), 900.0 - 600.0 + 300.0 * 4.0 / 1.5);
+  EXPECT_DOUBLE_EQ(VaryingBoundaryLayer::k_bar(900.0, k, lambda, 4.0, b),
+                   900.0 - 600.0 + 300.0 * 4.0 / 1.5);
 }
 
 TEST(BoundaryLayer, NeverCollapsesBelowItsFloor) {

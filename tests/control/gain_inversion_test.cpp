@@ -22,7 +22,8 @@ struct GainInversion : ::testing::Test {
     std::uniform_real_distribution<double> position(0.002, 0.098);
     std::uniform_real_distribution<double> pressure(6e5, 195e5);
     std::vector<GainConditions> out;
-    for (int i = 0; i < count; ++i) out.push_back({position(rng), pressure(rng), pressure(rng), 200e5, 1e5});
+    for (int i = 0; i < count; ++i)
+      out.push_back({position(rng), pressure(rng), pressure(rng), 200e5, 1e5});
     return out;
   }
 };
@@ -56,8 +57,9 @@ TEST_F(GainInversion, PiecewiseModelEqualsEquation35AtBreakpointsAndAnchors) {
   EXPECT_LE(gain.region_3_anchor_m(), model.spool_range_m());
   for (const GainConditions& c : conditions(50)) {
     const PiecewiseGain pw = gain.linearise(c);
-    for (const double u : {pw.breakpoint_m[0], pw.breakpoint_m[1], pw.breakpoint_m[2], pw.breakpoint_m[3],
-                           gain.region_3_anchor_m(), gain.region_6_anchor_m()}) {
+    for (const double u :
+         {pw.breakpoint_m[0], pw.breakpoint_m[1], pw.breakpoint_m[2], pw.breakpoint_m[3],
+          gain.region_3_anchor_m(), gain.region_6_anchor_m()}) {
       EXPECT_NEAR(pw.evaluate(u), gain.b_hat(c, u), 1e-9 * std::abs(gain.b_hat(c, u))) << u;
     }
   }
@@ -95,7 +97,8 @@ TEST_F(GainInversion, RegionsFollowThePapersPseudocodeWithItsTypoCorrected) {
   EXPECT_EQ(ControlGainModel::invert(pw, 0.5 * (v[2] + v[3])).region, 5);
   EXPECT_EQ(ControlGainModel::invert(pw, 1.5 * v[3]).region, 6);
   // Continuous through X = 0.
-  EXPECT_NEAR(ControlGainModel::invert(pw, 1e-9).spool_m, ControlGainModel::invert(pw, -1e-9).spool_m, 1e-15);
+  EXPECT_NEAR(ControlGainModel::invert(pw, 1e-9).spool_m,
+              ControlGainModel::invert(pw, -1e-9).spool_m, 1e-15);
 }
 
 TEST_F(GainInversion, NoPressureDropKeepsTheModelInvertible) {

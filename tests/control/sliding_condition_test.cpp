@@ -23,8 +23,12 @@ struct Perturbation {
 
 // The multiplicative error of b (beta/m x areas) and the additive error of g relative to the
 // nominal g (beta/m) that a perturbation causes.
-double b_ratio(const Perturbation& p) { return p.bulk_modulus_ratio / p.mass_ratio * p.land_area_ratio; }
-double g_error(const Perturbation& p) { return std::abs(p.bulk_modulus_ratio / p.mass_ratio - 1.0); }
+double b_ratio(const Perturbation& p) {
+  return p.bulk_modulus_ratio / p.mass_ratio * p.land_area_ratio;
+}
+double g_error(const Perturbation& p) {
+  return std::abs(p.bulk_modulus_ratio / p.mass_ratio - 1.0);
+}
 
 TEST(SlidingCondition, DistanceToTheBoundaryLayerShrinksAtLeastAtRateEta) {
   const plant::PlantParams nominal = [] {
@@ -43,14 +47,17 @@ TEST(SlidingCondition, DistanceToTheBoundaryLayerShrinksAtLeastAtRateEta) {
   for (int trial = 0; trial < 12; ++trial) {
     // Parameter errors inside the bounds: b within B (leaving room for the 13% piecewise
     // model error), g within G.
-    const Perturbation perturb{1.0 + 0.12 * unit(rng), 1.0 + 0.08 * unit(rng), 1.0 + 0.05 * unit(rng)};
+    const Perturbation perturb{1.0 + 0.12 * unit(rng), 1.0 + 0.08 * unit(rng),
+                               1.0 + 0.05 * unit(rng)};
     ASSERT_LT(b_ratio(perturb) * (1.0 + ControlGainModel::kRelativeErrorBound), tuning.gain_bound);
-    ASSERT_GT(b_ratio(perturb) / (1.0 + ControlGainModel::kRelativeErrorBound), 1.0 / tuning.gain_bound);
+    ASSERT_GT(b_ratio(perturb) / (1.0 + ControlGainModel::kRelativeErrorBound),
+              1.0 / tuning.gain_bound);
     ASSERT_LT(g_error(perturb), tuning.g_factor);
     plant::PlantParams truth = nominal;
     truth.fluid.bulk_modulus_Pa *= perturb.bulk_modulus_ratio;
     truth.load.mass_kg *= perturb.mass_ratio;
-    for (plant::LandParams* land : {&truth.valve.land_a, &truth.valve.land_b, &truth.valve.land_c, &truth.valve.land_d}) {
+    for (plant::LandParams* land :
+         {&truth.valve.land_a, &truth.valve.land_b, &truth.valve.land_c, &truth.valve.land_d}) {
       land->area_gradient_m2_m *= perturb.land_area_ratio;
       land->saturation_area_m2 *= perturb.land_area_ratio;
     }
@@ -60,12 +67,14 @@ TEST(SlidingCondition, DistanceToTheBoundaryLayerShrinksAtLeastAtRateEta) {
     const Demand demand{0.050, 0.0, 0.0, 0.0};
     // Seeded initial errors: 20..200 um and up to 20 mm/s, small enough that the spool need
     // not saturate (the promise needs control authority).
-    plant::StateVector x = plant.rest_state(0.050 + std::copysign(20e-6 + 180e-6 * std::abs(unit(rng)), unit(rng)));
+    plant::StateVector x =
+        plant.rest_state(0.050 + std::copysign(20e-6 + 180e-6 * std::abs(unit(rng)), unit(rng)));
     x[plant::kPistonVelocity] = 0.02 * unit(rng);
     double previous_distance = NAN;
     for (int k = 0; k < 300; ++k) {
       plant::PlantSignals signals;
-      plant.derivatives(x, {x[plant::kSpoolPosition], 0.0, truth.fluid.supply_pressure_Pa}, &signals);
+      plant.derivatives(x, {x[plant::kSpoolPosition], 0.0, truth.fluid.supply_pressure_Pa},
+                        &signals);
       plant::SensorFrame frame;
       frame.chamber_pressure_1_Pa = x[plant::kChamberPressure1];
       frame.chamber_pressure_2_Pa = x[plant::kChamberPressure2];
@@ -75,7 +84,8 @@ TEST(SlidingCondition, DistanceToTheBoundaryLayerShrinksAtLeastAtRateEta) {
                                          signals.piston_acceleration_m_s2};
       const SmcOutput out = smc.step(frame, truth_estimate, demand, dt);
       const double distance = std::abs(out.surface_m_s2) - out.boundary_layer_m_s2;
-      if (!std::isnan(previous_distance) && previous_distance > 0.0 && distance > 0.0 && !out.spool_saturated) {
+      if (!std::isnan(previous_distance) && previous_distance > 0.0 && distance > 0.0 &&
+          !out.spool_saturated) {
         worst_rate = std::max(worst_rate, (distance - previous_distance) / dt);
         ++checked_periods;
       }
@@ -87,7 +97,8 @@ TEST(SlidingCondition, DistanceToTheBoundaryLayerShrinksAtLeastAtRateEta) {
       for (int j = 0; j < 10; ++j) plant::rk4_step(plant, spool, x, inputs, dt / 10.0);
     }
   }
-  std::cout << "outside the layer: " << checked_periods << " periods, worst d(|s|-phi)/dt = " << worst_rate
+  std::cout << "outside the layer: " << checked_periods
+            << " periods, worst d(|s|-phi)/dt = " << worst_rate
             << " m/s^3 (eta = " << tuning.eta_m_s3 << ")\n";
   EXPECT_GT(checked_periods, 20);
   EXPECT_LE(worst_rate, -tuning.eta_m_s3);

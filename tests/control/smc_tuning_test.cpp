@@ -33,14 +33,16 @@ TEST(SmcTuning, DefaultsAreThePapersAndValid) {
 TEST(SmcTuning, RejectionNamesFieldValueAndRange) {
   SmcTuning t;
   t.lambda_rad_s = -1.0;
-  EXPECT_NE(rejection(t).find("lambda_rad_s = -1 is outside the allowed range [0.001, "), std::string::npos)
+  EXPECT_NE(rejection(t).find("lambda_rad_s = -1 is outside the allowed range [0.001, "),
+            std::string::npos)
       << rejection(t);
   t = SmcTuning{};
   t.lambda_rad_s = 2.0 * SmcTuning::kMaxLambda_rad_s;
   EXPECT_NE(rejection(t).find("lambda_rad_s"), std::string::npos);
   t = SmcTuning{};
   t.gain_bound = 0.9;
-  EXPECT_NE(rejection(t).find("gain_bound = 0.9 is outside the allowed range [1, 10]"), std::string::npos);
+  EXPECT_NE(rejection(t).find("gain_bound = 0.9 is outside the allowed range [1, 10]"),
+            std::string::npos);
   t = SmcTuning{};
   t.eta_m_s3 = -5.0;
   EXPECT_NE(rejection(t).find("eta_m_s3 = -5"), std::string::npos);
@@ -75,8 +77,8 @@ TEST(SmcTuning, ChangeWhileTrackingIsBumpless) {
   config.duration_s = 0.25;
   config.demand = [](double t) {
     const double w = 2.0 * std::numbers::pi * 5.0;
-    return Demand{0.048 + 1e-3 * std::sin(w * t), 1e-3 * w * std::cos(w * t), -1e-3 * w * w * std::sin(w * t),
-                  -1e-3 * w * w * w * std::cos(w * t)};
+    return Demand{0.048 + 1e-3 * std::sin(w * t), 1e-3 * w * std::cos(w * t),
+                  -1e-3 * w * w * std::sin(w * t), -1e-3 * w * w * w * std::cos(w * t)};
   };
   SmcTuning retuned;
   retuned.eta_m_s3 = 5000.0;
@@ -87,8 +89,8 @@ TEST(SmcTuning, ChangeWhileTrackingIsBumpless) {
   const double before = largest_spool_step(trace, 0.10, 0.149);
   const double around = largest_spool_step(trace, 0.149, 0.17);
   const double after = largest_spool_step(trace, 0.20, 0.25);
-  std::cout << "largest spool step per period: before the retune " << before * 1e6 << " um, around it "
-            << around * 1e6 << " um, after it " << after * 1e6 << " um\n";
+  std::cout << "largest spool step per period: before the retune " << before * 1e6
+            << " um, around it " << around * 1e6 << " um, after it " << after * 1e6 << " um\n";
   EXPECT_LE(around, 1.5 * std::max(before, after));
 }
 

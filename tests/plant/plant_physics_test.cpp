@@ -13,14 +13,17 @@ namespace isa::plant {
 namespace {
 
 // Runs `periods` control periods, calling `each` after every one.
-void run(SimulatedPlant& plant, long periods, const std::function<void(const SimulatedPlant&)>& each = {}) {
+void run(SimulatedPlant& plant, long periods,
+         const std::function<void(const SimulatedPlant&)>& each = {}) {
   for (long i = 0; i < periods; ++i) {
     plant.advance();
     if (each) each(plant);
   }
 }
 
-long periods_for(double seconds) { return std::lround(seconds / 100e-6); }
+long periods_for(double seconds) {
+  return std::lround(seconds / 100e-6);
+}
 
 double bisect(double lo, double hi, const std::function<double(double)>& f) {
   // f(lo) and f(hi) have opposite signs.
@@ -105,9 +108,8 @@ TEST(PlantPhysics, ForceAboveReliefSettingYieldsWithChamber1CappedNear220Bar) {
   ASSERT_GT(force, crack * a1);
   plant.set_external_force(force);
   double p1_max = 0.0;
-  run(plant, periods_for(0.080), [&](const SimulatedPlant& p) {
-    p1_max = std::max(p1_max, p.state()[kChamberPressure1]);
-  });
+  run(plant, periods_for(0.080),
+      [&](const SimulatedPlant& p) { p1_max = std::max(p1_max, p.state()[kChamberPressure1]); });
   const double v = plant.state()[kPistonVelocity];
   // Quasi-static yield: F = (P_crack + A1 u / k) A1 + Fc + sigma u (chamber 2 cavitates).
   const double k = params.relief.flow_gain_m3_s_Pa;
@@ -168,7 +170,8 @@ double force_at_slip(double peak_N, double slip_m) {
     const double force = peak_N * i * h;
     const Friction::Result f = friction.evaluate(v, z);
     v += h * (force - f.force_N) / mass;
-    z = std::clamp(z + h * f.deflection_rate_m_s, -friction.max_deflection_m(), friction.max_deflection_m());
+    z = std::clamp(z + h * f.deflection_rate_m_s, -friction.max_deflection_m(),
+                   friction.max_deflection_m());
     x += h * v;
     if (x > slip_m) return force;
   }
@@ -189,8 +192,11 @@ TEST(Friction, SteadySlidingFollowsEquation6) {
   const Friction friction(fp, 77.0);
   for (const double v : {-0.3, -0.01, -1e-3, 2e-4, 5e-3, 0.45}) {
     const double z = std::copysign(friction.max_deflection_m(), v);  // fully deflected
-    const double eq6 = fp.viscous_N_s_m * v +
-                       std::copysign(fp.coulomb_N + fp.static_excess_N * std::exp(-std::abs(v) / fp.stribeck_velocity_m_s), v);
+    const double eq6 =
+        fp.viscous_N_s_m * v +
+        std::copysign(
+            fp.coulomb_N + fp.static_excess_N * std::exp(-std::abs(v) / fp.stribeck_velocity_m_s),
+            v);
     EXPECT_NEAR(friction.evaluate(v, z).force_N, eq6, 1e-9) << "v = " << v;
     EXPECT_NEAR(friction.sliding_force_N(v), eq6, 1e-9);
   }
@@ -213,7 +219,8 @@ TEST(PlantPhysics, IntegratedFlowsMatchChamberVolumeAndPressureChanges) {
   double balance_error_max = 0.0;
   for (long i = 0; i < periods_for(0.3); ++i) {
     // 10 Hz sine at 15% spool: real motion, no cavitation, no relief.
-    plant.apply_valve_command(0.15 * params.valve.spool_range_m * std::sin(2.0 * M_PI * 10.0 * i * 100e-6));
+    plant.apply_valve_command(0.15 * params.valve.spool_range_m *
+                              std::sin(2.0 * M_PI * 10.0 * i * 100e-6));
     plant.advance();
     const StateVector& x = plant.state();
     const PlantSignals s = plant.signals();
@@ -265,7 +272,9 @@ TEST(PlantPhysics, ValveFollowsSecondOrderWithDelayAndRateLimit) {
   run(fast, 100);
   fast.apply_valve_command(params.valve.spool_range_m);
   double max_rate = 0.0;
-  run(fast, 200, [&](const SimulatedPlant& p) { max_rate = std::max(max_rate, std::abs(p.state()[kSpoolVelocity])); });
+  run(fast, 200, [&](const SimulatedPlant& p) {
+    max_rate = std::max(max_rate, std::abs(p.state()[kSpoolVelocity]));
+  });
   EXPECT_LE(max_rate, params.valve.rate_limit_m_s * (1.0 + 1e-12));
   EXPECT_GT(max_rate, 0.99 * params.valve.rate_limit_m_s);
 }

@@ -33,10 +33,11 @@ void run(const isa::plant::PlantParams& params, const Manoeuvre& m) {
   }
   const auto& s = plant.state();
   const auto& f = plant.sensor_frame();
-  std::printf("%-34s %8.2f -> %7.3f mm  v %8.1f mm/s (peak %6.1f)  P1 %6.1f  P2 %6.1f bar  F %7.0f N\n",
-              m.name, m.start_position_m * 1e3, s[isa::plant::kPistonPosition] * 1e3,
-              s[isa::plant::kPistonVelocity] * 1e3, peak_speed * 1e3, f.chamber_pressure_1_Pa * 1e-5,
-              f.chamber_pressure_2_Pa * 1e-5, f.force_N);
+  std::printf(
+      "%-34s %8.2f -> %7.3f mm  v %8.1f mm/s (peak %6.1f)  P1 %6.1f  P2 %6.1f bar  F %7.0f N\n",
+      m.name, m.start_position_m * 1e3, s[isa::plant::kPistonPosition] * 1e3,
+      s[isa::plant::kPistonVelocity] * 1e3, peak_speed * 1e3, f.chamber_pressure_1_Pa * 1e-5,
+      f.chamber_pressure_2_Pa * 1e-5, f.force_N);
 }
 
 }  // namespace

@@ -30,13 +30,12 @@ void check(int flag, const char* call) {
   }
 }
 
-// The right-hand side has state-dependent discontinuities that a variable-step integrator
-// cannot step across at a tight tolerance. Where the spool reaches its rate limit, a chamber
-// the cavitation floor or the presliding element its bound, the model holds that state on
-// the bound by zeroing its derivative (a sliding mode: dP1/dt jumps from ~-4e9 Pa/s to 0 at
-// the floor; plain CVODE fails there with CV_ERR_FAILURE at rtol 1e-10), and where the piston
-// touches an end stop the contact damping makes its acceleration jump. All are integrated by
-// discontinuity locking, with PlantModel::derivatives() as the only model code:
+// The right-hand side has state-dependent switches that a variable-step integrator cannot
+// step across at a tight tolerance. Where the spool reaches its rate limit or the presliding
+// element its bound, the model holds that state on the bound by zeroing its derivative (a
+// sliding mode), and where the piston touches an end stop the contact force changes law.
+// (The cavitation floor needs no event: the gas-release model approaches it smoothly.) All are
+// integrated by discontinuity locking, with PlantModel::derivatives() as the only model code:
 //  - A free bound clamps the state passed to derivatives() one tolerance unit inside the
 //    bound. Nothing changes inside; beyond, the free branch continues continuously, and a root
 //    function stops CVODE where the clamp is reached (the step that overshot is interpolated
@@ -171,12 +170,9 @@ struct CvodeReference::Impl {
     rhs.model = &model;
     rhs.inputs.supply_pressure_Pa = params.fluid.supply_pressure_Pa;
     // The constraints PlantModel::project() enforces on RK4, plus the end-stop contact.
-    const double pcav = params.fluid.cavitation_pressure_Pa;
     const double stroke = params.geometry.stroke_m;
     rhs.bounds = {
         {plant::kSpoolVelocity, 0.0, params.valve.rate_limit_m_s, false, true},
-        {plant::kChamberPressure1, 0.0, pcav, true, true},
-        {plant::kChamberPressure2, 0.0, pcav, true, true},
         {plant::kFrictionDeflection, 0.0, model.friction().max_deflection_m(), false, true},
         {plant::kPistonPosition, 0.5 * stroke, 0.5 * stroke, false, false},
     };

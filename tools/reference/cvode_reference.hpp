@@ -8,10 +8,9 @@
 // interval with a stop time at each interval end and is re-initialised (CVodeReInit) wherever
 // the input changes, so no step straddles an input discontinuity and no history of the old
 // input is carried across it. The model's state-dependent switches (spool rate limit,
-// cavitation floor, presliding bound, end-stop contact) are located with CVODE's root finder
-// and restarted from too (discontinuity locking, see cvode_reference.cpp): plain CVODE fails
-// with CV_ERR_FAILURE where a chamber reaches the cavitation floor. PlantModel::project() is
-// not applied; state_constraint_violation() checks that the solution respects the bounds.
+// presliding bound, end-stop contact) are located with CVODE's root finder and restarted
+// from too (discontinuity locking, see cvode_reference.cpp). PlantModel::project() is not
+// applied; state_constraint_violation() checks that the solution respects the bounds.
 #pragma once
 
 #include <cstdint>

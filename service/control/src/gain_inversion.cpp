@@ -20,7 +20,8 @@ double best_secant_end(const plant::SpoolLand& land, double x_max) {
     double worst = 0.0;
     for (int j = 1; j <= kGrid; ++j) {
       const double x = x_b + (x_max - x_b) * j / kGrid;
-      worst = std::max(worst, std::abs(a_b + slope * (x - x_b) - land.area_m2(x)) / land.area_m2(x));
+      worst =
+          std::max(worst, std::abs(a_b + slope * (x - x_b) - land.area_m2(x)) / land.area_m2(x));
     }
     if (worst < best_error) {
       best_error = worst;
@@ -79,10 +80,9 @@ double ControlGainModel::b_hat(const GainConditions& c, double u) const {
 PiecewiseGain ControlGainModel::linearise(const GainConditions& c) const {
   const NominalModel& m = *model_;
   PiecewiseGain pw{};
-  pw.breakpoint_m = {m.land_d().params().leakage_breakpoint_m,
-                     m.land_d().params().dual_gain_breakpoint_m,
-                     -m.land_c().params().leakage_breakpoint_m,
-                     -m.land_c().params().dual_gain_breakpoint_m};
+  pw.breakpoint_m = {
+      m.land_d().params().leakage_breakpoint_m, m.land_d().params().dual_gain_breakpoint_m,
+      -m.land_c().params().leakage_breakpoint_m, -m.land_c().params().dual_gain_breakpoint_m};
   // Secant points, outwards from 0 on each side: {0, u_b1, u_b2, anchor}.
   const std::array<double, 4> positive = {0.0, pw.breakpoint_m[0], pw.breakpoint_m[1], anchor_3_};
   const std::array<double, 4> negative = {0.0, pw.breakpoint_m[2], pw.breakpoint_m[3], anchor_6_};

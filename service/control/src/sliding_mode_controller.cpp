@@ -11,14 +11,18 @@ const SmcTuning& validated(const SmcTuning& tuning) {
   return tuning;
 }
 
-double saturation(double x) { return std::clamp(x, -1.0, 1.0); }
+double saturation(double x) {
+  return std::clamp(x, -1.0, 1.0);
+}
 
 }  // namespace
 
 SlidingModeController::SlidingModeController(const NominalModel& model, const SmcTuning& tuning)
     : model_(&model), gain_model_(model), active_(validated(tuning)), target_(tuning) {}
 
-void SlidingModeController::set_tuning(const SmcTuning& tuning) { target_ = validated(tuning); }
+void SlidingModeController::set_tuning(const SmcTuning& tuning) {
+  target_ = validated(tuning);
+}
 
 double SlidingModeController::switching_gain(double equivalent_control, double g_term) const {
   const double b = active_.gain_bound;

@@ -22,8 +22,8 @@ class Friction {
   Friction(const FrictionParams& params, double moving_mass_kg);
 
   struct Result {
-    double force_N;                 // opposes positive velocity
-    double deflection_rate_m_s;     // dz/dt
+    double force_N;              // opposes positive velocity
+    double deflection_rate_m_s;  // dz/dt
   };
   Result evaluate(double velocity_m_s, double deflection_m) const;
 

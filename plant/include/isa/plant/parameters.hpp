@@ -30,8 +30,11 @@ struct FluidParams {
   // Orifice flow is turbulent (sqrt) above this pressure drop and blends into a laminar
   // (linear) law below it, so dQ/dP stays finite at dP = 0.
   double laminar_transition_pressure_Pa = 2e5;
-  // Chamber pressures do not fall below this (cavitation / gas release); absolute.
-  double cavitation_pressure_Pa = 0.05e5;
+  // Gas release: near the cavitation pressure the oil's effective bulk modulus falls smoothly
+  // to zero, beta_eff = beta (1 - exp(-(P - P_cav)/band)), so a chamber pressure approaches
+  // the floor without crossing it and the right-hand side stays smooth.
+  double cavitation_pressure_Pa = 0.05e5;  // absolute
+  double gas_release_band_Pa = 1e5;
 
   double flow_constant() const;  // kv = C sqrt(2/rho), Eq. (4)
 };
@@ -45,20 +48,20 @@ struct ReliefValveParams {
 // One spool metering land (Eq. 2). Opening x is the spool displacement in the direction that
 // opens this land; x <= x_t is the leakage region.
 struct LandParams {
-  double area_gradient_m2_m = 1.68e-3;     // w1, below the dual-gain breakpoint
-  double gain_ratio = 2.5;                 // area gradient beyond x_b relative to w1
-  double dual_gain_breakpoint_m = 0.15e-3; // x_b, 25% of the spool range
-  double overlap_m = 0.010e-3;             // x_ol: linear area is zero here
-  double leakage_breakpoint_m = 0.020e-3;  // x_t: leakage/linear join
-  double saturation_area_m2 = 1.99e-6;     // A_sat, valve-body series orifice (Eq. 2c)
+  double area_gradient_m2_m = 1.68e-3;      // w1, below the dual-gain breakpoint
+  double gain_ratio = 2.5;                  // area gradient beyond x_b relative to w1
+  double dual_gain_breakpoint_m = 0.15e-3;  // x_b, 25% of the spool range
+  double overlap_m = 0.010e-3;              // x_ol: linear area is zero here
+  double leakage_breakpoint_m = 0.020e-3;   // x_t: leakage/linear join
+  double saturation_area_m2 = 1.99e-6;      // A_sat, valve-body series orifice (Eq. 2c)
 };
 
 struct ServovalveParams {
   double spool_range_m = 0.6e-3;  // Table 4: +/- range; demands are clamped to it
   double natural_frequency_rad_s = 2.0 * 3.14159265358979323846 * 200.0;  // omega_s
-  double damping_ratio = 0.7;                                              // zeta_s
-  double delay_s = 0.3e-3;                                                 // tau
-  double rate_limit_m_s = 0.15;                                            // R_lim
+  double damping_ratio = 0.7;                                             // zeta_s
+  double delay_s = 0.3e-3;                                                // tau
+  double rate_limit_m_s = 0.15;                                           // R_lim
   // Lands named as in Eq. (3): d supply->1, c 1->return, b supply->2, a 2->return.
   LandParams land_a, land_b, land_c, land_d;
 };
@@ -66,12 +69,12 @@ struct ServovalveParams {
 // Eq. (6) Stribeck friction, F = sigma v + sign(v) (Fc + Fs exp(-|v|/cs)) when sliding, made
 // to hold a stationary piston by a stiff presliding (bristle) element.
 struct FrictionParams {
-  double viscous_N_s_m = 300.0;          // sigma
-  double coulomb_N = 40.0;               // Fc
-  double static_excess_N = 20.0;         // Fs: breakaway at Fc + Fs
-  double stribeck_velocity_m_s = 5e-3;   // cs
-  double presliding_stiffness_N_m = 1e8; // bristle stiffness: 0.6 um deflection at breakaway
-  double presliding_damping_ratio = 0.7; // bristle damping, relative to the piston-side mass
+  double viscous_N_s_m = 300.0;           // sigma
+  double coulomb_N = 40.0;                // Fc
+  double static_excess_N = 20.0;          // Fs: breakaway at Fc + Fs
+  double stribeck_velocity_m_s = 5e-3;    // cs
+  double presliding_stiffness_N_m = 1e8;  // bristle stiffness: 0.6 um deflection at breakaway
+  double presliding_damping_ratio = 0.7;  // bristle damping, relative to the piston-side mass
 };
 
 struct SeriesComplianceParams {
@@ -104,9 +107,9 @@ struct SensorParams {
   bool ideal = false;
   bool noise_enabled = false;
   int noise_seed = 1;
-  double position_rate_hz = 1000.0;    // absolute encoder
+  double position_rate_hz = 1000.0;  // absolute encoder
   double position_resolution_m = 1e-6;
-  double position_noise_std_m = 0.0;   // added before quantisation
+  double position_noise_std_m = 0.0;  // added before quantisation
   AnalogChannelParams spool{-0.6e-3, 0.6e-3, 12, 0.3e-6};
   AnalogChannelParams force{-5000.0, 7260.0, 12, 3.0};
   AnalogChannelParams pressure{0.0, 200e5, 12, 5e3};

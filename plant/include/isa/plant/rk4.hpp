@@ -2,15 +2,18 @@
 // mechanics, with the spool following its exact solution (SpoolDynamics) at the stage times
 // t, t + h/2 and t + h. RT-safe (fixed-size vectors, no allocation).
 //
-// Why (measured against CVODE, rtol 1e-10, in tests/plant/reference_solver_test.cpp and
-// with isa-bench): the stiffest modes (chamber pressure at a nearly closed pressure drop
-// over the dead volume, the piston/fluid and end-stop modes of the compliance scenario's
-// 0.3 kg piston) sit inside RK4's stability region (-2.78 real, +/-2.83 imaginary) at the
-// default step, and fourth order keeps position within 1 um and pressure within 0.1 bar at
-// a fraction of an implicit method's cost (no Jacobian, no Newton iteration). What limited
-// the accuracy was not the order but the spool's rate-limit switches, hence the exact spool.
-// Heun/RK2 would need more steps: its stability region misses the imaginary axis, where the
-// lightly damped piston/fluid mode lives.
+// Why, measured against CVODE (BDF, rtol 1e-10) on 0.5 s of aggressive spool motion
+// (tests/plant/reference_solver_test.cpp; isa-bench): four sub-steps keep the position within
+// 0.19 um and the chamber pressures within 0.045 bar (limits 1 um, 0.1 bar), and every stiff
+// mode (chamber pressure at a nearly closed pressure drop over the dead volume, the
+// piston/fluid and end-stop modes of the compliance scenario's 0.3 kg piston) sits inside
+// RK4's stability region (-2.78 real, +/-2.83 imaginary); no count from 1 to 10 went unstable.
+// An implicit method would pay a Jacobian and Newton iterations for accuracy we already have:
+// CVODE at matching accuracy is ~18x slower. What limited a plain RK4 was not its order but
+// the model's switches (spool rate limit, cavitation floor, end-stop contact): hence the
+// exact spool, the smooth gas-release model and the ramped contact damping. Heun/RK2 would
+// need more steps: its stability region misses the imaginary axis, where the lightly damped
+// piston/fluid mode lives.
 #pragma once
 
 #include "isa/plant/plant_model.hpp"

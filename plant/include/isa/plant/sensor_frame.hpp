@@ -19,17 +19,17 @@ enum SensorSaturation : std::uint32_t {
 };
 
 struct SensorFrame {
-  double time_s = 0.0;                    // sample time on the plant's clock
-  double piston_position_m = 0.0;         // absolute encoder, held between its samples
+  double time_s = 0.0;                      // sample time on the plant's clock
+  double piston_position_m = 0.0;           // absolute encoder, held between its samples
   std::uint32_t position_sample_count = 0;  // increments with each new encoder sample
-  double spool_position_m = 0.0;          // Hall sensor
-  double force_N = 0.0;                   // load cell, positive pushes the load (extension)
+  double spool_position_m = 0.0;            // Hall sensor
+  double force_N = 0.0;                     // load cell, positive pushes the load (extension)
   double supply_pressure_Pa = 0.0;
   double return_pressure_Pa = 0.0;
-  double chamber_pressure_1_Pa = 0.0;     // piston side
-  double chamber_pressure_2_Pa = 0.0;     // annulus side
-  double motor_current_A = 0.0;           // torque motor
-  std::uint32_t saturated = 0;            // SensorSaturation bits
+  double chamber_pressure_1_Pa = 0.0;  // piston side
+  double chamber_pressure_2_Pa = 0.0;  // annulus side
+  double motor_current_A = 0.0;        // torque motor
+  std::uint32_t saturated = 0;         // SensorSaturation bits
 };
 
 }  // namespace isa::plant

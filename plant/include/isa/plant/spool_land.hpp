@@ -45,7 +45,7 @@ class SpoolLand {
 
  private:
   LandParams params_;
-  double leakage_exponent_1_m_;  // k
+  double leakage_exponent_1_m_;           // k
   double area_at_leakage_breakpoint_m2_;  // w1 / k
   double saturation_area_sq_m4_;
 };

@@ -18,7 +18,9 @@ class VaryingBoundaryLayer {
   static constexpr double kMinPhi = 1e-6;  // [m/s^2], the unit of s
 
   // Starts at the equilibrium for K_d.
-  void reset(double k_desired, double lambda, double b) { phi_ = equilibrium(k_desired, lambda, b); }
+  void reset(double k_desired, double lambda, double b) {
+    phi_ = equilibrium(k_desired, lambda, b);
+  }
   // Advances phi over dt with K_d, lambda and B held.
   void step(double k_desired, double lambda, double b, double dt_s);
   double phi() const { return phi_; }

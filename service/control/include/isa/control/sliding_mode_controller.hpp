@@ -31,14 +31,14 @@
 namespace isa::control {
 
 struct SmcOutput {
-  double spool_demand_m = 0.0;        // clamped to the spool range
-  double surface_m_s2 = 0.0;          // s
-  double boundary_layer_m_s2 = 0.0;   // phi
-  double switching_gain_m_s3 = 0.0;   // K-bar
+  double spool_demand_m = 0.0;           // clamped to the spool range
+  double surface_m_s2 = 0.0;             // s
+  double boundary_layer_m_s2 = 0.0;      // phi
+  double switching_gain_m_s3 = 0.0;      // K-bar
   double equivalent_control_m_s3 = 0.0;  // u-hat
-  double demanded_gain_m_s3 = 0.0;    // X
-  int inversion_region = 0;           // 1..6
-  bool spool_saturated = false;       // X beyond what the full spool reaches
+  double demanded_gain_m_s3 = 0.0;       // X
+  int inversion_region = 0;              // 1..6
+  bool spool_saturated = false;          // X beyond what the full spool reaches
 };
 
 class SlidingModeController {
