@@ -30,7 +30,13 @@ valve:
   spool_range_m: 0.6e-3                 # [paper] Table 4, +/-
   natural_frequency_rad_s: 1256.6370614359173  # [assumed] 2 pi 200 Hz; puts the SMC lambda limit at 50-55 Hz
   damping_ratio: 0.7                    # [assumed]
-  delay_s: 0.3e-3                       # [assumed] tau
+  # delay_s [assumed], calibrated: isa-parameters.md gives 0.3 ms for the whole command-to-
+  # spool delay of a loop that did not model its 100 us sample delay; ours does (the command
+  # computed from the frame at t_k acts from t_k), so the valve itself gets 0.2 ms. That
+  # reproduces the calibration targets with the Table 4 sensors and the state estimator:
+  # lambda = 45 Hz steps with ~1% overshoot, the lambda stability limit between 50 and 55 Hz
+  # (tests/control/sliding_mode_closed_loop_test.cpp). With 0.3 ms the limit falls below 50 Hz.
+  delay_s: 0.2e-3
   rate_limit_m_s: 0.15                  # [assumed] R_lim, half stroke in 4 ms
   # Lands (Eq. 2-3): d supply->chamber 1 and a chamber 2->return open with positive spool
   # (extension); b supply->chamber 2 and c chamber 1->return open with negative spool.

@@ -2,6 +2,11 @@
 add_executable(isa_control_tests
   state_estimator_test.cpp
   gain_inversion_test.cpp
-  boundary_layer_test.cpp)
+  boundary_layer_test.cpp
+  sliding_mode_closed_loop_test.cpp
+  sliding_condition_test.cpp
+  smc_tuning_test.cpp
+  closed_loop.cpp
+  allocation_counter.cpp)
 target_link_libraries(isa_control_tests PRIVATE isa::control GTest::gtest_main)
 gtest_discover_tests(isa_control_tests DISCOVERY_TIMEOUT 30)

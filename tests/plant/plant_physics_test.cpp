@@ -261,8 +261,11 @@ TEST(PlantPhysics, ValveFollowsSecondOrderWithDelayAndRateLimit) {
   SimulatedPlant plant(params, 0.05);
   const double step = 0.05e-3;  // small: stays below the rate limit
   plant.apply_valve_command(step);
-  // Delay: 0.3 ms = 3 periods of nothing.
-  run(plant, 3);
+  // Transport delay: the spool does not move for delay / period periods (2 at 0.2 ms).
+  const long delay_periods =
+      std::lround(params.valve.delay_s / params.integration.control_period_s);
+  ASSERT_GE(delay_periods, 1);
+  run(plant, delay_periods);
   EXPECT_EQ(plant.state()[kSpoolPosition], 0.0);
   run(plant, 150);
   EXPECT_NEAR(plant.state()[kSpoolPosition], step, 0.01 * step);

@@ -1,7 +1,7 @@
 // isa-bench: what one control period of the simulated plant costs, against CVODE solving the
 // same model (PlantModel::derivatives) for the same valve input at matching accuracy.
 //
-// At start-up it runs the aggressive scenario of the accuracy test (tests/support: 0.5 s of
+// At start-up it runs the aggressive scenario of the accuracy test (tools/reference: 0.5 s of
 // full-range spool steps and a 40 Hz full-amplitude sine from mid-stroke, default parameters,
 // 77 kg) once with SimulatedPlant and with CVODE at rtol 1e-10 (the reference), prints RK4's
 // error against the reference, then sweeps CVODE's rtol over 1e-3 .. 1e-10 and picks the
@@ -28,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_support.hpp"
 #include "cvode_reference.hpp"
 #include "isa/plant/parameters.hpp"
 #include "isa/plant/simulated_plant.hpp"
@@ -113,21 +114,13 @@ void prepare(Scenario& s) {
                               format("%.1f", s.matching_error.pressure_Pa));
 }
 
-double percentile(std::vector<double> values, double fraction) {
-  if (values.empty()) return 0.0;
-  const auto n = static_cast<std::size_t>(fraction * static_cast<double>(values.size() - 1));
-  std::nth_element(values.begin(), values.begin() + static_cast<std::ptrdiff_t>(n), values.end());
-  return values[n];
-}
-
 // One control period per iteration, with `make` building the solver at the scenario start.
 template <class Make>
 void run_periods(benchmark::State& state, const Make& make, bool time_each_period) {
   const Scenario& s = scenario();
   auto solver = make();
   std::size_t k = 0;
-  std::vector<double> period_s;
-  if (time_each_period) period_s.reserve(static_cast<std::size_t>(state.max_iterations));
+  isa::bench::LatencyRecorder latency(state);
   for (auto _ : state) {
     if (k == s.demands.size()) {  // scenario over: start it again, untimed
       state.PauseTiming();
@@ -142,7 +135,7 @@ void run_periods(benchmark::State& state, const Make& make, bool time_each_perio
       const double dt =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       state.SetIterationTime(dt);
-      period_s.push_back(dt);
+      latency.add(dt);
     } else {
       solver->apply_valve_command(s.demands[k++]);
       solver->advance();
@@ -152,18 +145,7 @@ void run_periods(benchmark::State& state, const Make& make, bool time_each_perio
   // rtf = iterations * period / (CPU time, or the measured time with UseManualTime).
   state.counters["rtf"] = benchmark::Counter(static_cast<double>(state.iterations()) * s.period_s(),
                                              benchmark::Counter::kIsRate);
-  if (time_each_period) {
-    state.counters["p50_us"] = percentile(period_s, 0.50) * 1e6;
-    state.counters["p99_us"] = percentile(period_s, 0.99) * 1e6;
-    state.counters["max_us"] = *std::max_element(period_s.begin(), period_s.end()) * 1e6;
-  }
-}
-
-double min_of(const std::vector<double>& v) {
-  return *std::min_element(v.begin(), v.end());
-}
-double max_of(const std::vector<double>& v) {
-  return *std::max_element(v.begin(), v.end());
+  if (time_each_period) latency.report(state);
 }
 
 void register_benchmarks() {
@@ -173,15 +155,7 @@ void register_benchmarks() {
   const auto make_cvode = [](double rtol) {
     return [rtol] { return std::make_unique<CvodeReference>(scenario().params, rtol); };
   };
-  const auto configure = [](benchmark::internal::Benchmark* b, benchmark::IterationCount iterations,
-                            int repetitions) {
-    b->Iterations(iterations)
-        ->Repetitions(repetitions)
-        ->ReportAggregatesOnly(true)
-        ->ComputeStatistics("min", min_of)
-        ->ComputeStatistics("max", max_of)
-        ->Unit(benchmark::kMicrosecond);
-  };
+  using isa::bench::configure;
   // RK4 takes ~10 ms per scenario pass: 10 passes per repetition; CVODE one pass.
   configure(
       benchmark::RegisterBenchmark(
@@ -211,17 +185,11 @@ void register_benchmarks() {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  try {
-    prepare(scenario());
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "isa-bench: %s\n", e.what());
-    return 1;
-  }
+namespace isa::bench {
+
+void register_plant_benchmarks() {
+  prepare(scenario());
   register_benchmarks();
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
 }
+
+}  // namespace isa::bench

@@ -1,0 +1,51 @@
+// Test harness: the SMC with the state estimator in closed loop on the simulated plant, the
+// controller seeing only the sensor frame (and its nominal model).
+#pragma once
+
+#include <functional>
+#include <vector>
+
+#include "isa/control/demand.hpp"
+#include "isa/control/sliding_mode_controller.hpp"
+#include "isa/control/state_estimator.hpp"
+#include "isa/plant/parameters.hpp"
+
+namespace isa::control::testing {
+
+// y_d through four poles at `pole_hz` from 0 to `amplitude_m` (analytic, with derivatives):
+// y = A (1 - e^{-x} (1 + x + x^2/2 + x^3/6)), x = w t.
+Demand four_pole_step(double t, double start_m, double amplitude_m, double pole_hz);
+
+struct LoopTrace {
+  std::vector<double> time_s;
+  std::vector<double> position_m;  // true piston position
+  std::vector<double> demand_m;
+  std::vector<double> spool_demand_m;
+  std::vector<SmcOutput> smc;
+};
+
+struct LoopConfig {
+  plant::PlantParams plant = plant::default_plant_params();
+  plant::PlantParams nominal = plant::default_plant_params();
+  SmcTuning tuning;
+  double start_position_m = 0.048;
+  double duration_s = 0.3;
+  std::function<Demand(double)> demand;
+  // Feed the true position, velocity and acceleration instead of the estimate (diagnosis:
+  // separates the law from the estimator).
+  bool true_state_feedback = false;
+  // Called after each period with the time (e.g. to retune mid-run).
+  std::function<void(double, SlidingModeController&)> on_period;
+};
+
+LoopTrace run_smc_loop(const LoopConfig& config);
+
+struct StepMetrics {
+  double rise_time_s;      // 10% -> 90% of the step
+  double settling_time_s;  // last entry into the +/-2% band
+  double overshoot_pct;
+  double final_peak_to_peak_m;  // over the last 100 ms: a limit cycle hides inside the 2% band
+};
+StepMetrics step_metrics(const LoopTrace& trace, double start_m, double amplitude_m);
+
+}  // namespace isa::control::testing

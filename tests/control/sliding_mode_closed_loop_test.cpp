@@ -1,0 +1,68 @@
+// The SMC with the state estimator, closed loop on the plant with the Table 4 sensor model
+// (seeded noise), 77 kg: the paper's Sec. 4.1 tuning claims.
+#include <gtest/gtest.h>
+
+#include <numbers>
+
+#include "closed_loop.hpp"
+
+namespace isa::control {
+namespace {
+
+using testing::four_pole_step;
+using testing::LoopConfig;
+using testing::run_smc_loop;
+using testing::step_metrics;
+
+constexpr double kStart = 0.048;
+constexpr double kStep = 0.004;
+constexpr double kStepTime = 0.01;
+// "Unstable" (one criterion for the project): a sustained or growing oscillation, i.e. more
+// than 5 um peak-to-peak over the last 100 ms of a 300 ms run after a 4 mm step.
+constexpr double kSustainedOscillation_m = 5e-6;
+
+testing::StepMetrics step_at(double lambda_hz) {
+  LoopConfig config;
+  config.plant.sensors.noise_enabled = true;
+  config.tuning.lambda_rad_s = 2.0 * std::numbers::pi * lambda_hz;
+  config.start_position_m = kStart;
+  config.duration_s = 0.3;
+  config.demand = [](double t) { return four_pole_step(t - kStepTime, kStart, kStep, 100.0); };
+  testing::StepMetrics m = step_metrics(run_smc_loop(config), kStart, kStep);
+  m.settling_time_s -= kStepTime;
+  std::cout << "SMC 4 mm step, 77 kg, lambda " << lambda_hz << " Hz: rise " << m.rise_time_s * 1e3
+            << " ms, 2% settling " << m.settling_time_s * 1e3 << " ms, overshoot "
+            << m.overshoot_pct << " %, p-p over the last 100 ms " << m.final_peak_to_peak_m * 1e6
+            << " um\n";
+  return m;
+}
+
+TEST(SlidingModeClosedLoop, ShapedStepSettlesFastWithoutOvershootOrLimitCycle) {
+  const testing::StepMetrics m = step_at(45.0);
+  EXPECT_LE(m.settling_time_s, 0.045);
+  EXPECT_LE(m.overshoot_pct, 3.0);
+  EXPECT_LT(m.final_peak_to_peak_m, kSustainedOscillation_m);
+}
+
+TEST(SlidingModeClosedLoop, SettlingShrinksAsLambdaRisesTo45Hz) {
+  const double settle_30 = step_at(30.0).settling_time_s;
+  const double settle_38 = step_at(38.0).settling_time_s;
+  const double settle_45 = step_at(45.0).settling_time_s;
+  EXPECT_GT(settle_30, settle_38);
+  EXPECT_GT(settle_38, settle_45);
+}
+
+TEST(SlidingModeClosedLoop, StableAt45HzAndLimitedByTheValveAbove50Hz) {
+  EXPECT_LT(step_at(45.0).final_peak_to_peak_m, kSustainedOscillation_m);
+  // The first unstable lambda on a 5 Hz grid above 50 Hz (the valve, 200 Hz with its delay,
+  // limits it; paper: between 50 and 55 Hz).
+  double first_unstable_hz = 0.0;
+  for (double hz = 55.0; hz <= 100.0 && first_unstable_hz == 0.0; hz += 5.0) {
+    if (step_at(hz).final_peak_to_peak_m > kSustainedOscillation_m) first_unstable_hz = hz;
+  }
+  EXPECT_GT(first_unstable_hz, 50.0);
+  EXPECT_LE(first_unstable_hz, 70.0);
+}
+
+}  // namespace
+}  // namespace isa::control
