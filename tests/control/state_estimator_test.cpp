@@ -186,7 +186,8 @@ TEST(StateEstimatorClosedLoop, FourMillimetreStepNominalMass) {
   print("4 mm step, 77 kg", r.all);
   ASSERT_TRUE(r.finite);
   EXPECT_LE(r.all.velocity_rms_m_s, 5e-3);  // the requirement
-  // Measured (seed 7): 0.21 mm/s RMS, 4.6 mm/s peak, 0.26 / 6.0 m/s^2. Both peaks are one
+  // Measured (seed 7, valve delay 0.2 ms): 0.16 mm/s RMS, 1.6 mm/s peak, 0.11 / 1.8 m/s^2
+  // (with the 0.3 ms delay: 0.21, 4.6, 0.26 / 6.0). Both peaks are one
   // encoder sample at the onset of the first motion, where the mass estimate takes its first
   // step from quantisation-limited data; after it, errors are ~0.4 mm/s and ~0.3 m/s^2.
   // Bounds: measured plus a margin.
@@ -269,9 +270,10 @@ void run_mismatch(const MismatchCase& c) {
   EXPECT_LE(s.all.acceleration_peak_m_s2, c.sine_acceleration_peak_bound_m_s2);
 }
 
-// Bounds: measured (seed 7) plus a margin. Measured, learning / learned / mass fixed / sine:
-//   2x:   2.8 / 0.42 / 77 / 2.8 mm/s peak,   6.9 / 0.12 / 35 / 2.2 m/s^2 peak
-//   0.5x: 13 / 0.30 / 112 / 4.9 mm/s peak,    17 / 0.28 / 54 / 3.0 m/s^2 peak
+// Bounds: measured (seed 7, valve delay 0.2 ms) plus a margin. Measured, learning / learned /
+// mass fixed / sine:
+//   2x:   4.7 / 0.41 / 76 / 2.2 mm/s peak,   8.3 / 0.13 / 34 / 1.7 m/s^2 peak
+//   0.5x: 6.8 / 0.36 / 110 / 5.0 mm/s peak,  16 / 0.30 / 53 / 2.9 m/s^2 peak
 TEST(StateEstimatorMassMismatch, TwiceNominalMass) {
   run_mismatch({2.0, 6.0e-3, 11.0, 0.6e-3, 0.2, 95e-3, 42.0, 3.5e-3, 2.8});
 }
