@@ -1,0 +1,17 @@
+# The DDS topic types (isa.idl, compiled by Cyclone's idlc to C), the one QoS table per topic
+# and a thin C++ RAII layer over the Cyclone C API: library isa_idl (alias isa::idl).
+find_package(CycloneDDS 0.10 REQUIRED)
+
+# @final is written on every type; the default only guards a type that forgets it.
+idlc_generate(TARGET isa_idl_generated FILES isa.idl DEFAULT_EXTENSIBILITY final)
+# The generated INTERFACE target carries isa.c as a usage requirement: compile it once, here,
+# as C (the project enables C for it), rather than in every consumer.
+get_target_property(isa_idl_generated_sources isa_idl_generated INTERFACE_SOURCES)
+
+add_library(isa_idl STATIC ${isa_idl_generated_sources})
+add_library(isa::idl ALIAS isa_idl)
+target_include_directories(isa_idl PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>)
+target_link_libraries(isa_idl PUBLIC CycloneDDS::ddsc)
+target_compile_features(isa_idl PUBLIC cxx_std_20)
