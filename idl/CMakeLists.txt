@@ -15,3 +15,4 @@ target_include_directories(isa_idl PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>)
 target_link_libraries(isa_idl PUBLIC CycloneDDS::ddsc)
 target_compile_features(isa_idl PUBLIC cxx_std_20)
+target_sources(isa_idl PRIVATE src/qos.cpp src/dds.cpp)
