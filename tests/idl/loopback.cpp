@@ -1,0 +1,48 @@
+#include "loopback.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+
+namespace isa::idl::test {
+
+dds_domainid_t use_private_loopback_domain() {
+  const std::string path = "/tmp/isa-idl-test-" + std::to_string(getpid()) + ".xml";
+  {
+    std::ofstream file(path);
+    file << R"(<CycloneDDS xmlns="https://cdds.io/config"><Domain id="any">
+  <General><Interfaces><NetworkInterface name="lo"/></Interfaces>
+           <AllowMulticast>false</AllowMulticast></General>
+  <Discovery><ParticipantIndex>auto</ParticipantIndex>
+             <MaxAutoParticipantIndex>20</MaxAutoParticipantIndex>
+             <Peers><Peer address="127.0.0.1"/></Peers></Discovery>
+</Domain></CycloneDDS>
+)";
+    if (!file) throw std::runtime_error("cannot write " + path);
+  }
+  const std::string uri = "file://" + path;
+  setenv("CYCLONEDDS_URI", uri.c_str(), 1);
+  // Cyclone reads the file when the domain is created; a file left in /tmp is harmless, but
+  // tidy up at exit.
+  static std::string to_remove;
+  to_remove = path;
+  std::atexit([] { std::remove(to_remove.c_str()); });
+  // Domain ids 1..200 (Cyclone maps domain d to ports 7400 + 250 d: 0..232 are valid).
+  return static_cast<dds_domainid_t>(1 + getpid() % 200);
+}
+
+bool wait_for_data(const Participant& participant, dds_entity_t reader, dds_duration_t timeout_ns) {
+  WaitSet waitset(participant);
+  const dds_entity_t condition =
+      check(dds_create_readcondition(reader, DDS_ANY_STATE), "dds_create_readcondition");
+  waitset.attach(condition, 1);
+  const dds_return_t rc = waitset.wait(timeout_ns);
+  dds_delete(condition);
+  return rc > 0;
+}
+
+}  // namespace isa::idl::test
