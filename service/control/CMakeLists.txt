@@ -6,7 +6,12 @@ add_library(isa_control
   src/gain_inversion.cpp
   src/boundary_layer.cpp
   src/smc_tuning.cpp
-  src/sliding_mode_controller.cpp)
+  src/sliding_mode_controller.cpp
+  src/linear_controller.cpp
+  src/linear_demand_filter.cpp
+  src/trajectory_generator.cpp
+  src/demand_shaper.cpp
+  src/controller_selector.cpp)
 add_library(isa::control ALIAS isa_control)
 set_target_properties(isa_control PROPERTIES EXPORT_NAME control OUTPUT_NAME isa_control)
 target_include_directories(isa_control PUBLIC

@@ -7,6 +7,12 @@ add_executable(isa_control_tests
   sliding_condition_test.cpp
   smc_tuning_test.cpp
   closed_loop.cpp
-  allocation_counter.cpp)
+  allocation_counter.cpp
+  linear_controller_test.cpp
+  linear_demand_filter_test.cpp
+  trajectory_generator_test.cpp
+  demand_shaper_test.cpp
+  controller_selector_test.cpp
+  linear_loop.cpp)
 target_link_libraries(isa_control_tests PRIVATE isa::control GTest::gtest_main)
 gtest_discover_tests(isa_control_tests DISCOVERY_TIMEOUT 30)

@@ -1,0 +1,258 @@
+#include "isa/control/trajectory_generator.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace isa::control {
+namespace {
+
+double sgn(double x) {
+  return static_cast<double>((x > 0.0) - (x < 0.0));
+}
+double square(double x) {
+  return x * x;
+}
+
+// 8. Exact integration over h with u held; the result's jerk is u.
+Demand integrate(const Demand& s, double u, double h) {
+  return {
+      s.position_m + s.velocity_m_s * h + s.acceleration_m_s2 * h * h / 2.0 + u * h * h * h / 6.0,
+      s.velocity_m_s + s.acceleration_m_s2 * h + u * h * h / 2.0, s.acceleration_m_s2 + u * h, u};
+}
+
+const ConstrainedTrajectoryGenerator::Params& validated(
+    const ConstrainedTrajectoryGenerator::Params& params) {
+  params.validate();
+  return params;
+}
+
+}  // namespace
+
+ZanasiMorselliGenerator::Law ZanasiMorselliGenerator::law(const Demand& state, double target_m,
+                                                          const MotionLimits& limits) {
+  const double big_u = limits.jerk_m_s3;
+  // Normalised error coordinates (r' = r'' = 0).
+  const double y = (state.position_m - target_m) / big_u;
+  const double y1 = state.velocity_m_s / big_u;
+  const double y2 = state.acceleration_m_s2 / big_u;
+  const double y1_max = limits.max_velocity_m_s / big_u;
+  const double y1_min = limits.min_velocity_m_s / big_u;
+  const double y2_max = limits.max_acceleration_m_s2 / big_u;
+  const double y2_min = limits.min_acceleration_m_s2 / big_u;
+
+  // 1-2. Switching curve without acceleration limit.
+  const double delta = y1 + y2 * std::abs(y2) / 2.0;
+  const double s = sgn(delta);
+  const double base = y2 * y2 + 2.0 * s * y1;  // >= 0 for s = sgn(delta); guarded for rounding
+  const double root = std::max(0.0, 2.0 * base * base * base);
+  const double sigma = y + s * y1 * y2 - (y2 * y2 * y2 / 6.0) * (1.0 - 3.0 * std::abs(s)) +
+                       (s / 4.0) * std::sqrt(root);
+  // 3-4. Surfaces with the acceleration limits reached.
+  const double plus = y2 * y2 - 2.0 * y1;
+  const double minus = y2 * y2 + 2.0 * y1;
+  const double nu_plus =
+      y - y2_max * plus / 4.0 - plus * plus / (8.0 * y2_max) - y2 * (3.0 * y1 - y2 * y2) / 3.0;
+  const double nu_minus =
+      y - y2_min * minus / 4.0 - minus * minus / (8.0 * y2_min) + y2 * (3.0 * y1 + y2 * y2) / 3.0;
+  double surface = sigma;
+  if (y2 <= y2_max && y1 <= y2 * y2 / 2.0 - y2_max * y2_max) {
+    surface = nu_plus;
+  } else if (y2 >= y2_min && y1 >= y2_min * y2_min - y2 * y2 / 2.0) {
+    surface = nu_minus;
+  }
+  // 5. Position control.
+  const double u_c = -big_u * sgn(surface != 0.0 ? surface : (delta != 0.0 ? delta : y2));
+  // 6. Acceleration and velocity limits.
+  const auto u_a = [&](double a) { return -big_u * sgn(y2 - a); };
+  const auto u_v_unsaturated = [&](double v) {
+    const double delta_v = y2 * std::abs(y2) + 2.0 * (y1 - v);
+    return -big_u * sgn(delta_v != 0.0 ? delta_v : y2);
+  };
+  const double u_v_min = u_v_unsaturated(y1_min);
+  const double u_v_max = u_v_unsaturated(y1_max);
+  const auto saturated = [&](double u) { return std::min(std::max(u, u_a(y2_min)), u_a(y2_max)); };
+  // 7. Not std::clamp: the bounds may cross.
+  return {std::min(std::max(u_c, saturated(u_v_min)), saturated(u_v_max)), u_c,
+          u_v_min + 2.0 * u_v_max};
+}
+
+double ZanasiMorselliGenerator::jerk_command(const Demand& state, double target_m,
+                                             const MotionLimits& limits) {
+  return law(state, target_m, limits).jerk_m_s3;
+}
+
+ZanasiMorselliGenerator::ZanasiMorselliGenerator(int switch_refinement_iterations)
+    : refinement_(std::max(switch_refinement_iterations, 0)) {}
+
+void ZanasiMorselliGenerator::reset(const Demand& state) {
+  state_ = state;
+  state_.jerk_m_s3 = 0.0;
+  cached_ = false;
+  quiet_ = {kQuietSubsteps, kQuietSubsteps, kQuietSubsteps};
+}
+
+const Demand& ZanasiMorselliGenerator::substep(double target_m, const MotionLimits& limits,
+                                               double h) {
+  const bool reuse = cached_ && target_m == cached_target_m_ && limits == cached_limits_;
+  const Law start = reuse ? cached_law_ : law(state_, target_m, limits);
+  Demand next = integrate(state_, start.jerk_m_s3, h);
+  Law end = law(next, target_m, limits);
+  // The law switched inside the sub-step: locate the instant to h / 2^n, hold u up to it and
+  // the new u after it. The switch is classified by its cause, in this order: the position law
+  // u_c (a switching surface crossed), the velocity law (a velocity limit approached), else
+  // the acceleration bound. Along a surface or a limit the law chatters (u flips every few
+  // sub-steps, +/-U h in acceleration): only the first switch of a kind after kQuietSubsteps
+  // without one is located, so the chatter costs no extra evaluations.
+  int kind = -1;
+  if (end.position_jerk_m_s3 != start.position_jerk_m_s3) {
+    kind = 0;
+  } else if (end.jerk_m_s3 != start.jerk_m_s3) {
+    kind = end.velocity_signature != start.velocity_signature ? 1 : 2;
+  }
+  const bool locate = refinement_ > 0 && kind >= 0 && quiet_[kind] >= kQuietSubsteps;
+  for (int k = 0; k < 3; ++k) quiet_[k] = k == kind ? 0 : std::min(quiet_[k] + 1, kQuietSubsteps);
+  if (locate) {
+    const auto unchanged = [&](const Law& l) {
+      if (kind == 0) return l.position_jerk_m_s3 == start.position_jerk_m_s3;
+      if (kind == 1) return l.velocity_signature == start.velocity_signature;
+      return l.jerk_m_s3 == start.jerk_m_s3;
+    };
+    double held = 0.0;
+    double switched = h;
+    for (int i = 0; i < refinement_; ++i) {
+      const double mid = 0.5 * (held + switched);
+      if (unchanged(law(integrate(state_, start.jerk_m_s3, mid), target_m, limits))) {
+        held = mid;
+      } else {
+        switched = mid;
+      }
+    }
+    const Demand at_switch = integrate(state_, start.jerk_m_s3, switched);
+    next = integrate(at_switch, law(at_switch, target_m, limits).jerk_m_s3, h - switched);
+    end = law(next, target_m, limits);
+  }
+  state_ = next;
+  cached_ = true;
+  cached_law_ = end;
+  cached_target_m_ = target_m;
+  cached_limits_ = limits;
+  return state_;
+}
+
+const Demand& ZanasiMorselliGenerator::step(double target_m, const MotionLimits& limits,
+                                            double dt_s, int substeps) {
+  const double h = dt_s / substeps;
+  for (int i = 0; i < substeps; ++i) substep(target_m, limits, h);
+  return state_;
+}
+
+void ConstrainedTrajectoryGenerator::Params::describe(config::FieldVisitor& v) {
+  v.number("velocity_limit_m_s", velocity_limit_m_s, {1e-3, 10.0});
+  v.number("jerk_limit_m_s3", jerk_limit_m_s3, {1.0, 1e6});
+  v.integer("substeps", substeps, {1, 100});
+  v.integer("switch_refinement_iterations", switch_refinement_iterations, {0, 30});
+  v.number("series_filter_pole_hz", series_filter_pole_hz, {1.0, 5000.0});
+  v.number("acceleration_floor_m_s2", acceleration_floor_m_s2, {1e-3, 100.0});
+  v.number("acceleration_cap_m_s2", acceleration_cap_m_s2, {1e-3, 1e4});
+}
+
+void ConstrainedTrajectoryGenerator::Params::validate() const {
+  Params copy = *this;
+  config::RangeValidator validator("constrained trajectory");
+  copy.describe(validator);
+  if (acceleration_cap_m_s2 < acceleration_floor_m_s2) {
+    validator.add_problem(
+        "acceleration_cap_m_s2 = " + config::format_number(acceleration_cap_m_s2) +
+        " must be at least acceleration_floor_m_s2 = " +
+        config::format_number(acceleration_floor_m_s2));
+  }
+  validator.throw_if_problems();
+}
+
+ConstrainedTrajectoryGenerator::ConstrainedTrajectoryGenerator(const NominalModel& model,
+                                                               const Params& params)
+    : model_(&model),
+      params_(validated(params)),
+      full_area_d_m2_(model.land_d().area_m2(model.spool_range_m())),
+      full_area_c_m2_(model.land_c().area_m2(model.spool_range_m())),
+      full_area_b_m2_(model.land_b().area_m2(model.spool_range_m())),
+      full_area_a_m2_(model.land_a().area_m2(model.spool_range_m())),
+      generator_(params.switch_refinement_iterations),
+      filter_(LinearDemandFilter::Params{params.series_filter_pole_hz}) {
+  reset(0.0);
+}
+
+MotionLimits ConstrainedTrajectoryGenerator::limits(double v, double ps, double pr) const {
+  const plant::FluidParams& nominal = model_->params().fluid;
+  if (!std::isfinite(ps)) ps = nominal.supply_pressure_Pa;
+  if (!std::isfinite(pr)) pr = nominal.return_pressure_Pa;
+  pr = std::min(pr, ps);
+  const double m = model_->mass_kg();
+  const double a1 = model_->piston_area_m2();
+  const double a2 = model_->annulus_area_m2();
+  const double kv = model_->flow_constant();
+  const auto pressure = [&](double p) { return std::clamp(p, pr, ps); };
+  double a_max = 0.0;
+  double a_min = 0.0;
+  if (v >= 0.0) {
+    const double p1_max = pressure(ps - square(v * a1 / (kv * full_area_d_m2_)));  // Eq. (43)
+    const double p2_min = pressure(pr + square(v * a2 / (kv * full_area_a_m2_)));  // Eq. (44)
+    a_max = (p1_max * a1 - p2_min * a2) / m;                                       // Eq. (45)
+    a_min = -(ps * a2 - pr * a1) / m;                                              // Table 6
+  } else {
+    const double p2_max = pressure(ps - square(v * a2 / (kv * full_area_b_m2_)));
+    const double p1_min = pressure(pr + square(v * a1 / (kv * full_area_c_m2_)));
+    a_min = (p1_min * a1 - p2_max * a2) / m;  // Table 6
+    a_max = (ps * a1 - pr * a2) / m;          // Eq. (46)
+  }
+  const double floor = params_.acceleration_floor_m_s2;
+  const double cap = params_.acceleration_cap_m_s2;
+  MotionLimits out;
+  out.max_velocity_m_s = params_.velocity_limit_m_s;
+  out.min_velocity_m_s = -params_.velocity_limit_m_s;
+  out.max_acceleration_m_s2 = std::clamp(a_max, floor, cap);
+  out.min_acceleration_m_s2 = std::clamp(a_min, -cap, -floor);
+  out.jerk_m_s3 = params_.jerk_limit_m_s3;
+  return out;
+}
+
+const ConstrainedTrajectoryGenerator::Output& ConstrainedTrajectoryGenerator::step(double target_m,
+                                                                                   double ps,
+                                                                                   double pr,
+                                                                                   double dt_s) {
+  if (std::isfinite(target_m)) output_.target_m = std::clamp(target_m, 0.0, model_->stroke_m());
+  if (!(dt_s > 0.0) || !std::isfinite(dt_s)) return output_;
+  const double h = dt_s / params_.substeps;
+  for (int i = 0; i < params_.substeps; ++i) {
+    // Limits at the velocity reached if the acceleration is removed now at the jerk limit.
+    const Demand& s = generator_.state();
+    const double settling_velocity = s.velocity_m_s + s.acceleration_m_s2 *
+                                                          std::abs(s.acceleration_m_s2) /
+                                                          (2.0 * params_.jerk_limit_m_s3);
+    output_.limits = limits(settling_velocity, ps, pr);
+    const Demand& g = generator_.substep(output_.target_m, output_.limits, h);
+    filter_.step(g.position_m, h);
+  }
+  output_.generator = generator_.state();
+  output_.demand = filter_.output();
+  return output_;
+}
+
+void ConstrainedTrajectoryGenerator::reset(const Demand& state) {
+  // The filter starts at the state; the generator where the filter's input must be for the
+  // filter to continue smoothly (snap zero): (1 + s/w)^4 y = x, so x = y + 4y'/w + 6y''/w^2 +
+  // 4y'''/w^3 and its derivatives (higher terms of y zero). At rest that is the state itself.
+  const double w = filter_.pole_rad_s();
+  const double v = state.velocity_m_s;
+  const double a = state.acceleration_m_s2;
+  const double j = state.jerk_m_s3;
+  generator_.reset(
+      Demand{state.position_m + 4.0 * v / w + 6.0 * a / (w * w) + 4.0 * j / (w * w * w),
+             v + 4.0 * a / w + 6.0 * j / (w * w), a + 4.0 * j / w, 0.0});
+  filter_.reset(state);
+  output_.generator = generator_.state();
+  output_.demand = filter_.output();
+  output_.target_m = std::clamp(state.position_m, 0.0, model_->stroke_m());
+}
+
+}  // namespace isa::control
