@@ -15,6 +15,7 @@ add_executable(isa_reference_solver_tests plant/reference_solver_test.cpp)
 target_link_libraries(isa_reference_solver_tests PRIVATE isa_cvode_reference GTest::gtest_main)
 gtest_discover_tests(isa_reference_solver_tests DISCOVERY_TIMEOUT 30)
 add_subdirectory(control)
+add_subdirectory(service)
 # The DDS interface's tests, once the top-level CMakeLists.txt adds idl/.
 if(TARGET isa_idl)
   add_subdirectory(idl)

@@ -2,7 +2,8 @@
 add_executable(isa_idl_tests
   loopback.cpp
   dds_test.cpp
-  qos_test.cpp)
-target_link_libraries(isa_idl_tests PRIVATE isa::idl GTest::gtest_main)
+  qos_test.cpp
+  mirror_test.cpp)
+target_link_libraries(isa_idl_tests PRIVATE isa::idl isa::state_machine isa::plant GTest::gtest_main)
 target_compile_definitions(isa_idl_tests PRIVATE ISA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(isa_idl_tests DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 30)
