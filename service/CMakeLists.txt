@@ -1,2 +1,3 @@
 add_subdirectory(control)
 add_subdirectory(state_machine)
+add_subdirectory(config)

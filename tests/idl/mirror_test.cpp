@@ -2,6 +2,8 @@
 // service converts between them by static_cast. A change on one side only fails to compile.
 #include <gtest/gtest.h>
 
+#include "isa/control/controller_selector.hpp"
+#include "isa/control/demand_shaper.hpp"
 #include "isa/idl/types.hpp"
 #include "isa/plant/sensor_frame.hpp"
 #include "isa/service/fault.hpp"
@@ -63,9 +65,12 @@ static_assert(plant::kSaturatedChamberPressure1 == isa_v1_SATURATED_CHAMBER_PRES
 static_assert(plant::kSaturatedChamberPressure2 == isa_v1_SATURATED_CHAMBER_PRESSURE_2);
 static_assert(plant::kSaturatedMotorCurrent == isa_v1_SATURATED_MOTOR_CURRENT);
 
-// ControllerKind and DemandSource (IDL) mirror isa::control::ControllerKind and
-// isa::control::DemandSource by the same rule; their static asserts join here once those
-// headers are committed.
+static_assert(same(control::ControllerKind::kSlidingMode, isa_v1_CONTROLLER_SLIDING_MODE));
+static_assert(same(control::ControllerKind::kLinear, isa_v1_CONTROLLER_LINEAR));
+static_assert(same(control::DemandSource::kRaw, isa_v1_DEMAND_RAW));
+static_assert(same(control::DemandSource::kLinearFilter, isa_v1_DEMAND_LINEAR_FILTER));
+static_assert(same(control::DemandSource::kConstrainedTrajectory,
+                   isa_v1_DEMAND_CONSTRAINED_TRAJECTORY));
 
 TEST(IdlMirror, EnumerationsAndBitsAgreeAtCompileTime) {
   SUCCEED();

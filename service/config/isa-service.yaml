@@ -1,0 +1,48 @@
+# isa-service configuration. All SI. Every key is required; unknown keys are errors; every
+# problem is reported at once, naming the key, the value and what is allowed.
+# Loaded by isa::service::load_service_config (service/config/include/isa/service/
+# service_config.hpp), which documents each field and its range.
+
+dds:
+  domain_id: 0                    # 0..232; the network config comes from CYCLONEDDS_URI
+
+rt:
+  period_s: 100.0e-6              # loop period: 10 kHz
+  telemetry_decimation: 10        # telemetry every 10th cycle: 1 kHz
+  priority: 80                    # SCHED_FIFO priority (0: none); warn and carry on if refused
+  cpu: -1                         # pin the RT thread to this CPU (-1: no pinning)
+  lock_memory: true               # mlockall; warn and carry on if refused
+  max_consecutive_late_cycles: 10 # this many late wake-ups in a row: rt_overrun fault
+  late_policy: catch_up           # catch_up (plant time exact) | skip (one longer step)
+
+actuators:
+  - id: 1                         # the DDS key actuator_id, unique in the domain, >= 1
+    name: rig                     # 1..32 of A-Z a-z 0-9 _ . -
+    backend: simulated            # simulated | hardware
+    plant_parameters: default     # a plant parameter file, relative to this file, or
+                                  # "default" ($ISA_PLANT_PARAMS, else the installed copy)
+    safe_state: hold              # in FAULT: hold | null | retract
+    tuning:
+      controller: sliding_mode    # sliding_mode | linear (switchable in DISABLED or HOLD)
+      demand_source: constrained_trajectory  # raw | linear_filter | constrained_trajectory
+      smc:
+        lambda_rad_s: 282.7433388230814      # 2 pi 45 Hz, the one tuning knob
+        eta_m_s3: 500.0
+        gain_bound: 1.48
+        g_factor: 0.32
+      linear:
+        damping_ratio: 0.7
+        phase_margin_rad: 1.0471975511965976  # 60 deg
+        dual_gain_compensation: true
+    soft_limits:                  # positions from the retracted end stop, inside the stroke
+      min_position_m: 0.005
+      max_position_m: 0.095
+    supervision:
+      setpoint_timeout_s: 0.05            # ACTIVE without setpoints this long: STOPPING -> HOLD
+      following_error_limit_m: 0.005      # |demand - position| beyond this ...
+      following_error_time_s: 0.05        # ... this long: following_error fault
+      min_supply_pressure_Pa: 50.0e5      # supply below this ...
+      supply_pressure_loss_time_s: 0.02   # ... this long: supply_pressure_loss fault
+      stop_deceleration_m_s2: 2.0         # HOLD command, setpoint timeout
+      quick_stop_deceleration_m_s2: 20.0  # QUICK_STOP command
+      retract_spool_fraction: 0.05        # retract safe state: spool opening / spool range

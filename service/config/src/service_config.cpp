@@ -1,0 +1,318 @@
+#include "isa/service/service_config.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <array>
+#include <filesystem>
+#include <initializer_list>
+#include <set>
+
+#include "isa/config/yaml_loader.hpp"
+#include "isa/plant/parameter_file.hpp"
+
+namespace isa::service {
+namespace {
+
+using config::FieldVisitor;
+using config::format_number;
+
+void section(FieldVisitor& v, std::string_view name, auto&& body) {
+  v.begin_section(name);
+  body();
+  v.end_section();
+}
+
+template <class E>
+struct Word {
+  const char* word;
+  E value;
+};
+
+constexpr std::array<Word<BackendKind>, 2> kBackendWords{
+    {{"simulated", BackendKind::kSimulated}, {"hardware", BackendKind::kHardware}}};
+constexpr std::array<Word<SafeState>, 3> kSafeStateWords{
+    {{"hold", SafeState::kHold}, {"null", SafeState::kNull}, {"retract", SafeState::kRetract}}};
+constexpr std::array<Word<LatePolicy>, 2> kLatePolicyWords{
+    {{"catch_up", LatePolicy::kCatchUp}, {"skip", LatePolicy::kSkip}}};
+constexpr std::array<Word<control::ControllerKind>, 2> kControllerWords{
+    {{"sliding_mode", control::ControllerKind::kSlidingMode},
+     {"linear", control::ControllerKind::kLinear}}};
+constexpr std::array<Word<control::DemandSource>, 3> kDemandSourceWords{
+    {{"raw", control::DemandSource::kRaw},
+     {"linear_filter", control::DemandSource::kLinearFilter},
+     {"constrained_trajectory", control::DemandSource::kConstrainedTrajectory}}};
+
+constexpr std::size_t kMaxNameLength = 32;  // Status.actuator_name is a string<32>
+
+// Collects problems, each prefixed with the origin (the file).
+class Problems {
+ public:
+  explicit Problems(std::string origin) : origin_(std::move(origin)) {}
+  void add(const std::string& text) { list_.push_back(origin_ + ": " + text); }
+  void add_all(const std::vector<std::string>& already_prefixed) {
+    list_.insert(list_.end(), already_prefixed.begin(), already_prefixed.end());
+  }
+  const std::string& origin() const { return origin_; }
+  void throw_if_any() const {
+    if (!list_.empty()) throw config::ConfigError(list_);
+  }
+
+ private:
+  std::string origin_;
+  std::vector<std::string> list_;
+};
+
+// `map` without `keys`: the numeric part that YamlLoader checks (duplicates kept, so the
+// loader still reports them). A non-map is returned as it is (the loader reports it).
+YAML::Node without(const YAML::Node& map, std::initializer_list<const char*> keys) {
+  if (!map.IsMap()) return map;
+  YAML::Node out(YAML::NodeType::Map);
+  for (const auto& entry : map) {
+    const bool drop = entry.first.IsScalar() &&
+                      std::any_of(keys.begin(), keys.end(),
+                                  [&](const char* k) { return entry.first.Scalar() == k; });
+    if (!drop) out.force_insert(entry.first, entry.second);
+  }
+  return out;
+}
+
+// A required plain string.
+bool text(const YAML::Node& map, const char* key, const std::string& where, Problems& problems,
+          std::string& out) {
+  const YAML::Node node = map.IsMap() ? map[key] : YAML::Node();
+  if (!node.IsDefined() || node.IsNull()) {
+    problems.add(where + key + " is missing (expected a text)");
+    return false;
+  }
+  if (!node.IsScalar()) {
+    problems.add(where + key + " must be a text");
+    return false;
+  }
+  out = node.Scalar();
+  return true;
+}
+
+// A required word out of `words`.
+template <class E, std::size_t N>
+void word(const YAML::Node& map, const char* key, const std::string& where,
+          const std::array<Word<E>, N>& words, Problems& problems, E& out) {
+  std::string allowed;
+  for (const auto& w : words) allowed += (allowed.empty() ? "" : ", ") + std::string(w.word);
+  const YAML::Node node = map.IsMap() ? map[key] : YAML::Node();
+  if (!node.IsDefined() || node.IsNull()) {
+    problems.add(where + key + " is missing (expected one of: " + allowed + ")");
+    return;
+  }
+  const std::string value = node.IsScalar() ? node.Scalar() : "<not a word>";
+  for (const auto& w : words) {
+    if (value == w.word) {
+      out = w.value;
+      return;
+    }
+  }
+  problems.add(where + key + " = '" + value + "' is not one of: " + allowed);
+}
+
+// Runs a YamlLoader over `node` with `describe`, adding its problems to `problems`.
+template <class Describe>
+void load_numbers(const YAML::Node& node, const std::string& origin, Problems& problems,
+                  Describe&& describe) {
+  try {
+    config::YamlLoader loader(node, origin);
+    describe(loader);
+    loader.finish();
+  } catch (const config::ConfigError& e) {
+    problems.add_all(e.problems());
+  }
+}
+
+void describe_actuator_numbers(ActuatorConfig& a, int& id, FieldVisitor& v) {
+  v.integer("id", id, {1.0, 2147483647.0});
+  section(v, "soft_limits", [&] { a.soft_limits.describe(v); });
+  section(v, "supervision", [&] { a.supervision.describe(v); });
+  section(v, "tuning", [&] {
+    section(v, "smc", [&] { a.tuning.smc.describe(v); });
+    section(v, "linear", [&] { a.tuning.linear.describe(v); });
+  });
+}
+
+std::string resolve_plant_path(const std::string& value, const std::string& base_dir) {
+  if (value == "default") return plant::default_plant_param_path();
+  const std::filesystem::path path(value);
+  if (path.is_absolute() || base_dir.empty()) return path.string();
+  return (std::filesystem::path(base_dir) / path).lexically_normal().string();
+}
+
+bool valid_name(const std::string& name) {
+  return !name.empty() && name.size() <= kMaxNameLength &&
+         std::all_of(name.begin(), name.end(), [](char c) {
+           return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                  c == '_' || c == '.' || c == '-';
+         });
+}
+
+ActuatorConfig load_actuator(const YAML::Node& node, std::size_t index, const std::string& base_dir,
+                             Problems& problems) {
+  const std::string where = "actuators[" + std::to_string(index) + "].";
+  ActuatorConfig a;
+  if (!node.IsMap()) {
+    problems.add("actuators[" + std::to_string(index) + "] must be a map of keys");
+    return a;
+  }
+  // Words and texts here; numbers, flags and unknown keys by the YamlLoader.
+  if (text(node, "name", where, problems, a.name) && !valid_name(a.name)) {
+    problems.add(where + "name = '" + a.name + "' must be 1.." + std::to_string(kMaxNameLength) +
+                 " characters of A-Z a-z 0-9 _ . -");
+  }
+  word(node, "backend", where, kBackendWords, problems, a.backend);
+  word(node, "safe_state", where, kSafeStateWords, problems, a.safe_state);
+  const YAML::Node tuning = node["tuning"];
+  if (tuning.IsMap()) {
+    word(tuning, "controller", where + "tuning.", kControllerWords, problems, a.tuning.controller);
+    word(tuning, "demand_source", where + "tuning.", kDemandSourceWords, problems,
+         a.tuning.demand_source);
+  }
+
+  YAML::Node numbers = without(node, {"name", "backend", "safe_state", "plant_parameters"});
+  if (tuning.IsMap()) numbers["tuning"] = without(tuning, {"controller", "demand_source"});
+  int id = 0;
+  load_numbers(numbers, problems.origin() + ": actuators[" + std::to_string(index) + "]", problems,
+               [&](FieldVisitor& v) { describe_actuator_numbers(a, id, v); });
+  a.id = static_cast<std::uint32_t>(id);
+
+  std::string plant_value;
+  bool plant_loaded = false;
+  if (text(node, "plant_parameters", where, problems, plant_value)) {
+    a.plant_parameter_file = resolve_plant_path(plant_value, base_dir);
+    try {
+      a.plant = plant::load_plant_params(a.plant_parameter_file);
+      plant_loaded = true;
+    } catch (const config::ConfigError& e) {
+      problems.add(where + "plant_parameters = '" + plant_value + "' cannot be used:");
+      problems.add_all(e.problems());
+    }
+  }
+
+  // Cross-field rules.
+  const SoftLimits& l = a.soft_limits;
+  if (!(l.min_position_m < l.max_position_m)) {
+    problems.add(where + "soft_limits.min_position_m = " + format_number(l.min_position_m) +
+                 " must be below " + where +
+                 "soft_limits.max_position_m = " + format_number(l.max_position_m));
+  }
+  if (plant_loaded && l.max_position_m > a.plant.geometry.stroke_m) {
+    problems.add(where + "soft_limits.max_position_m = " + format_number(l.max_position_m) +
+                 " must not exceed the stroke, geometry.stroke_m = " +
+                 format_number(a.plant.geometry.stroke_m) + " in " + a.plant_parameter_file);
+  }
+  if (plant_loaded && a.supervision.min_supply_pressure_Pa >= a.plant.fluid.supply_pressure_Pa) {
+    problems.add(where + "supervision.min_supply_pressure_Pa = " +
+                 format_number(a.supervision.min_supply_pressure_Pa) +
+                 " must be below fluid.supply_pressure_Pa = " +
+                 format_number(a.plant.fluid.supply_pressure_Pa) + " in " + a.plant_parameter_file);
+  }
+  if (a.supervision.quick_stop_deceleration_m_s2 < a.supervision.stop_deceleration_m_s2) {
+    problems.add(where + "supervision.quick_stop_deceleration_m_s2 = " +
+                 format_number(a.supervision.quick_stop_deceleration_m_s2) + " must not be below " +
+                 where + "supervision.stop_deceleration_m_s2 = " +
+                 format_number(a.supervision.stop_deceleration_m_s2));
+  }
+  return a;
+}
+
+}  // namespace
+
+void DdsOptions::describe(FieldVisitor& v) {
+  v.integer("domain_id", domain_id, {0.0, 232.0});
+}
+
+void RtOptions::describe(FieldVisitor& v) {
+  v.number("period_s", period_s, {20e-6, 10e-3});
+  v.integer("telemetry_decimation", telemetry_decimation, {1.0, 1000.0});
+  v.integer("priority", priority, {0.0, 99.0});
+  v.integer("cpu", cpu, {-1.0, 1023.0});
+  v.flag("lock_memory", lock_memory);
+  v.integer("max_consecutive_late_cycles", max_consecutive_late_cycles, {1.0, 1e6});
+}
+
+void SoftLimits::describe(FieldVisitor& v) {
+  v.number("min_position_m", min_position_m, {0.0, 10.0});
+  v.number("max_position_m", max_position_m, {0.0, 10.0});
+}
+
+void Supervision::describe(FieldVisitor& v) {
+  v.number("setpoint_timeout_s", setpoint_timeout_s, {1e-3, 10.0});
+  v.number("following_error_limit_m", following_error_limit_m, {1e-5, 1.0});
+  v.number("following_error_time_s", following_error_time_s, {0.0, 10.0});
+  v.number("min_supply_pressure_Pa", min_supply_pressure_Pa, {0.0, 1e8});
+  v.number("supply_pressure_loss_time_s", supply_pressure_loss_time_s, {0.0, 10.0});
+  v.number("stop_deceleration_m_s2", stop_deceleration_m_s2, {1e-3, 1e4});
+  v.number("quick_stop_deceleration_m_s2", quick_stop_deceleration_m_s2, {1e-3, 1e4});
+  v.number("retract_spool_fraction", retract_spool_fraction, {0.0, 1.0});
+}
+
+namespace {
+
+ServiceConfig parse(const YAML::Node& root, const std::string& origin,
+                    const std::string& base_dir) {
+  Problems problems(origin);
+  ServiceConfig c;
+  if (!root.IsMap()) {
+    problems.add("expected a map of sections at the top level");
+    problems.throw_if_any();
+  }
+
+  const YAML::Node rt = root["rt"];
+  if (rt.IsMap()) word(rt, "late_policy", "rt.", kLatePolicyWords, problems, c.rt.late_policy);
+  YAML::Node numbers = without(root, {"actuators"});
+  if (rt.IsMap()) numbers["rt"] = without(rt, {"late_policy"});
+  load_numbers(numbers, origin, problems, [&](FieldVisitor& v) {
+    section(v, "dds", [&] { c.dds.describe(v); });
+    section(v, "rt", [&] { c.rt.describe(v); });
+  });
+
+  const YAML::Node actuators = root["actuators"];
+  if (!actuators.IsDefined() || actuators.IsNull()) {
+    problems.add("actuators is missing (expected a list of actuators)");
+  } else if (!actuators.IsSequence() || actuators.size() == 0) {
+    problems.add("actuators must be a non-empty list of actuators");
+  } else {
+    std::set<std::uint32_t> ids;
+    std::set<std::string> names;
+    for (std::size_t i = 0; i < actuators.size(); ++i) {
+      c.actuators.push_back(load_actuator(actuators[i], i, base_dir, problems));
+      const ActuatorConfig& a = c.actuators.back();
+      const std::string where = "actuators[" + std::to_string(i) + "].";
+      if (a.id != 0 && !ids.insert(a.id).second) {
+        problems.add(where + "id = " + std::to_string(a.id) + " is used by another actuator");
+      }
+      if (!a.name.empty() && !names.insert(a.name).second) {
+        problems.add(where + "name = '" + a.name + "' is used by another actuator");
+      }
+    }
+  }
+  problems.throw_if_any();
+  return c;
+}
+
+}  // namespace
+
+ServiceConfig parse_service_config(const std::string& yaml, const std::string& origin,
+                                   const std::string& base_dir) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml);
+  } catch (const YAML::ParserException& e) {
+    throw config::ConfigError({origin + ": not valid YAML: " + e.what()});
+  }
+  return parse(root, origin, base_dir);
+}
+
+ServiceConfig load_service_config(const std::string& path) {
+  // A missing or unparsable file is a ConfigError naming it.
+  return parse(config::load_yaml_file(path), path,
+               std::filesystem::path(path).parent_path().string());
+}
+
+}  // namespace isa::service

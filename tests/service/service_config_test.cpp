@@ -1,0 +1,196 @@
+// The service configuration file: the sample loads, and bad input is reported with the key,
+// the value and what is allowed, every problem at once.
+#include "isa/service/service_config.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace isa::service {
+namespace {
+
+const std::string kConfigDir = ISA_SOURCE_DIR "/service/config";
+const std::string kSamplePath = kConfigDir + "/isa-service.yaml";
+
+std::string sample_text() {
+  std::ifstream file(kSamplePath);
+  std::stringstream text;
+  text << file.rdbuf();
+  return text.str();
+}
+
+// The sample with the first occurrence of `from` replaced by `to` (which must be present).
+std::string edited(const std::string& from, const std::string& to) {
+  std::string text = sample_text();
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << "not in the sample: " << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+// The problems reported for `yaml`, one per line ("" if it loads).
+std::string problems_of(const std::string& yaml) {
+  try {
+    parse_service_config(yaml, "test.yaml", kConfigDir);
+  } catch (const config::ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+#define EXPECT_PROBLEM(yaml, text)                                             \
+  do {                                                                         \
+    const std::string problems = problems_of(yaml);                            \
+    EXPECT_NE(problems.find(text), std::string::npos) << "got:\n" << problems; \
+  } while (false)
+
+TEST(ServiceConfig, SampleFileLoads) {
+  const ServiceConfig c = load_service_config(kSamplePath);
+  EXPECT_EQ(c.dds.domain_id, 0);
+  EXPECT_EQ(c.rt.period_s, 100e-6);
+  EXPECT_EQ(c.rt.telemetry_decimation, 10);
+  EXPECT_EQ(c.rt.late_policy, LatePolicy::kCatchUp);
+  ASSERT_EQ(c.actuators.size(), 1u);
+  const ActuatorConfig& a = c.actuators[0];
+  EXPECT_EQ(a.id, 1u);
+  EXPECT_EQ(a.name, "rig");
+  EXPECT_EQ(a.backend, BackendKind::kSimulated);
+  EXPECT_EQ(a.safe_state, SafeState::kHold);
+  EXPECT_EQ(a.tuning.controller, control::ControllerKind::kSlidingMode);
+  EXPECT_EQ(a.tuning.demand_source, control::DemandSource::kConstrainedTrajectory);
+  EXPECT_NEAR(a.tuning.smc.lambda_rad_s, 2.0 * M_PI * 45.0, 1e-9);
+  EXPECT_TRUE(a.tuning.linear.dual_gain_compensation);
+  EXPECT_EQ(a.soft_limits.max_position_m, 0.095);
+  EXPECT_EQ(a.supervision.setpoint_timeout_s, 0.05);
+  EXPECT_FALSE(a.plant_parameter_file.empty());
+  EXPECT_EQ(a.plant.geometry.stroke_m, 0.100);  // the plant file was loaded
+}
+
+TEST(ServiceConfig, TextAndFileGiveTheSame) {
+  const ServiceConfig c = parse_service_config(sample_text(), "sample", kConfigDir);
+  EXPECT_EQ(c.actuators.at(0).plant_parameter_file,
+            load_service_config(kSamplePath).actuators.at(0).plant_parameter_file);
+}
+
+TEST(ServiceConfig, OutOfRangeNamesKeyValueAndRange) {
+  EXPECT_PROBLEM(edited("lambda_rad_s: 282.7433388230814", "lambda_rad_s: 5000"),
+                 "test.yaml: actuators[0]: tuning.smc.lambda_rad_s = 5000 is outside the "
+                 "allowed range [0.001, 942.4777960769379]");
+  EXPECT_PROBLEM(edited("domain_id: 0", "domain_id: 233"),
+                 "dds.domain_id = 233 is outside the allowed range [0, 232]");
+  EXPECT_PROBLEM(edited("period_s: 100.0e-6", "period_s: 1.0"), "rt.period_s = 1 is outside");
+  EXPECT_PROBLEM(edited("setpoint_timeout_s: 0.05", "setpoint_timeout_s: 0"),
+                 "supervision.setpoint_timeout_s = 0 is outside the allowed range [0.001, 10]");
+}
+
+TEST(ServiceConfig, NonFiniteAndNonNumbersAreRejected) {
+  EXPECT_PROBLEM(edited("eta_m_s3: 500.0", "eta_m_s3: .nan"),
+                 "tuning.smc.eta_m_s3 = .nan is not finite");
+  EXPECT_PROBLEM(edited("gain_bound: 1.48", "gain_bound: .inf"), "gain_bound = .inf is not finite");
+  EXPECT_PROBLEM(edited("priority: 80", "priority: high"), "rt.priority = 'high' is not a number");
+  EXPECT_PROBLEM(edited("- id: 1", "- id: 1.5"), "id = 1.5 must be a whole number");
+  EXPECT_PROBLEM(edited("- id: 1", "- id: 0"), "id = 0 is outside the allowed range");
+}
+
+TEST(ServiceConfig, UnknownKeysAreTypos) {
+  EXPECT_PROBLEM(edited("setpoint_timeout_s:", "setpoint_timout_s:"),
+                 "actuators[0]: supervision.setpoint_timout_s is not a known key");
+  EXPECT_PROBLEM(edited("dds:\n", "dds:\n  colour: blue\n"), "dds.colour is not a known key");
+  EXPECT_PROBLEM(edited("    safe_state: hold", "    safe_state: hold\n    speed: 3"),
+                 "actuators[0]: speed is not a known key");
+}
+
+TEST(ServiceConfig, MissingKeysAreNamed) {
+  EXPECT_PROBLEM(edited("      g_factor: 0.32\n", ""),
+                 "actuators[0]: tuning.smc.g_factor is missing (expected a number in [0, 10])");
+  EXPECT_PROBLEM(edited("    name: rig", ""), "actuators[0].name is missing");
+  EXPECT_PROBLEM(edited("  late_policy: catch_up", ""),
+                 "rt.late_policy is missing (expected one of: catch_up, skip)");
+  EXPECT_PROBLEM("dds:\n  domain_id: 1\nrt:\n  period_s: 1e-4\n", "actuators is missing");
+}
+
+TEST(ServiceConfig, WordsMustBeListed) {
+  EXPECT_PROBLEM(edited("backend: simulated", "backend: simulted"),
+                 "actuators[0].backend = 'simulted' is not one of: simulated, hardware");
+  EXPECT_PROBLEM(edited("safe_state: hold", "safe_state: park"),
+                 "actuators[0].safe_state = 'park' is not one of: hold, null, retract");
+  EXPECT_PROBLEM(edited("controller: sliding_mode", "controller: pid"),
+                 "actuators[0].tuning.controller = 'pid' is not one of: sliding_mode, linear");
+  EXPECT_PROBLEM(edited("demand_source: constrained_trajectory", "demand_source: 2"),
+                 "tuning.demand_source = '2' is not one of: raw, linear_filter, "
+                 "constrained_trajectory");
+  EXPECT_PROBLEM(edited("late_policy: catch_up", "late_policy: never"),
+                 "rt.late_policy = 'never' is not one of: catch_up, skip");
+  EXPECT_PROBLEM(edited("name: rig", "name: \"left knee\""),
+                 "actuators[0].name = 'left knee' must be 1..32 characters");
+  EXPECT_PROBLEM(edited("name: rig", "name: " + std::string(33, 'a')), "must be 1..32");
+}
+
+TEST(ServiceConfig, CrossFieldRules) {
+  EXPECT_PROBLEM(edited("min_position_m: 0.005", "min_position_m: 0.095"),
+                 "actuators[0].soft_limits.min_position_m = 0.095 must be below "
+                 "actuators[0].soft_limits.max_position_m = 0.095");
+  EXPECT_PROBLEM(edited("max_position_m: 0.095", "max_position_m: 0.15"),
+                 "soft_limits.max_position_m = 0.15 must not exceed the stroke, "
+                 "geometry.stroke_m = 0.1");
+  EXPECT_PROBLEM(edited("min_supply_pressure_Pa: 50.0e5", "min_supply_pressure_Pa: 250.0e5"),
+                 "supervision.min_supply_pressure_Pa = 2.5e+07 must be below "
+                 "fluid.supply_pressure_Pa = 2e+07");
+  EXPECT_PROBLEM(edited("quick_stop_deceleration_m_s2: 20.0", "quick_stop_deceleration_m_s2: 1.0"),
+                 "quick_stop_deceleration_m_s2 = 1 must not be below");
+}
+
+TEST(ServiceConfig, IdsAndNamesAreUnique) {
+  std::string text = sample_text();
+  const std::string list = text.substr(text.find("  - id: 1"));
+  text += list;  // the same actuator twice
+  EXPECT_PROBLEM(text, "actuators[1].id = 1 is used by another actuator");
+  EXPECT_PROBLEM(text, "actuators[1].name = 'rig' is used by another actuator");
+  std::string renamed = list;
+  renamed.replace(renamed.find("id: 1"), 5, "id: 2");
+  renamed.replace(renamed.find("name: rig"), 9, "name: rig2");
+  EXPECT_EQ(problems_of(sample_text() + renamed), "");
+}
+
+TEST(ServiceConfig, PlantFileProblemsNameTheReference) {
+  const std::string problems =
+      problems_of(edited("plant_parameters: default", "plant_parameters: no-such-file.yaml"));
+  EXPECT_NE(problems.find("actuators[0].plant_parameters = 'no-such-file.yaml' cannot be used"),
+            std::string::npos)
+      << problems;
+  EXPECT_NE(problems.find(kConfigDir + "/no-such-file.yaml: cannot open the file"),
+            std::string::npos)
+      << problems;
+  // A relative path is taken from the configuration file's folder.
+  const ServiceConfig c = parse_service_config(
+      edited("plant_parameters: default", "plant_parameters: ../../plant/config/isa-plant.yaml"),
+      "test.yaml", kConfigDir);
+  EXPECT_EQ(c.actuators.at(0).plant_parameter_file,
+            std::string(ISA_SOURCE_DIR) + "/plant/config/isa-plant.yaml");
+}
+
+TEST(ServiceConfig, EveryProblemIsReportedAtOnce) {
+  std::string text = edited("domain_id: 0", "domain_id: -1");
+  text.replace(text.find("backend: simulated"), 18, "backend: sim");
+  text.replace(text.find("eta_m_s3: 500.0"), 15, "eta_m_s3: -1");
+  try {
+    parse_service_config(text, "test.yaml", kConfigDir);
+    FAIL() << "no error";
+  } catch (const config::ConfigError& e) {
+    EXPECT_EQ(e.problems().size(), 3u) << e.what();
+  }
+}
+
+TEST(ServiceConfig, BrokenFilesAreErrors) {
+  EXPECT_PROBLEM("dds: [1, 2\n", "test.yaml: not valid YAML");
+  EXPECT_PROBLEM("- 1\n- 2\n", "expected a map of sections at the top level");
+  EXPECT_PROBLEM(edited("actuators:\n", "actuators: []\nunused:\n"),
+                 "actuators must be a non-empty list");
+  EXPECT_THROW(load_service_config("/nonexistent/isa-service.yaml"), config::ConfigError);
+}
+
+}  // namespace
+}  // namespace isa::service
