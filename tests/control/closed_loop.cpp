@@ -30,12 +30,7 @@ LoopTrace run_smc_loop(const LoopConfig& config) {
   for (long i = 0; i < periods; ++i) {
     const double t = i * dt;
     const Demand demand = config.demand(t);
-    StateEstimate estimate = estimator.step(plant.sensor_frame(), dt);
-    if (config.true_state_feedback) {
-      estimate = {plant.state()[plant::kPistonPosition], plant.state()[plant::kPistonVelocity],
-                  getenv("HYDACC") ? plant.signals().hydraulic_force_N / 77.0
-                                   : plant.signals().piston_acceleration_m_s2};
-    }
+    const StateEstimate estimate = estimator.step(plant.sensor_frame(), dt);
     const SmcOutput out = smc.step(plant.sensor_frame(), estimate, demand, dt);
     plant.apply_valve_command(out.spool_demand_m);
     plant.advance();

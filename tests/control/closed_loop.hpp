@@ -31,9 +31,6 @@ struct LoopConfig {
   double start_position_m = 0.048;
   double duration_s = 0.3;
   std::function<Demand(double)> demand;
-  // Feed the true position, velocity and acceleration instead of the estimate (diagnosis:
-  // separates the law from the estimator).
-  bool true_state_feedback = false;
   // Called after each period with the time (e.g. to retune mid-run).
   std::function<void(double, SlidingModeController&)> on_period;
 };
