@@ -17,6 +17,7 @@ option(ISA_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(ISA_BUILD_BENCHMARKS "Build isa-bench (Google Benchmark)" ON)
 
 include(GNUInstallDirs)
+include(cmake/IsaLibrary.cmake)
 # Where the programs look for their installed default configuration files.
 set(ISA_INSTALL_DATADIR "${CMAKE_INSTALL_FULL_DATADIR}/isa-service")
 
