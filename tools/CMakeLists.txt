@@ -1,4 +1,5 @@
 add_subdirectory(demo)
+add_subdirectory(sim)
 if(ISA_BUILD_TESTS OR ISA_BUILD_BENCHMARKS)
   add_subdirectory(reference)
 endif()

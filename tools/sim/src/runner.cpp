@@ -1,0 +1,422 @@
+#include "isa/sim/runner.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <memory>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+
+#include "isa/control/linear_controller.hpp"
+#include "isa/control/linear_demand_filter.hpp"
+#include "isa/control/nominal_model.hpp"
+#include "isa/control/sliding_mode_controller.hpp"
+#include "isa/control/state_estimator.hpp"
+#include "isa/control/trajectory_generator.hpp"
+#include "isa/plant/simulated_plant.hpp"
+
+namespace isa::sim {
+namespace {
+
+using control::Demand;
+
+// The trace's numeric columns, in CSV order.
+struct Column {
+  const char* name;
+  double TraceRow::*member;
+};
+constexpr Column kColumns[] = {
+    {"time_s", &TraceRow::time_s},
+    {"demand_position_m", &TraceRow::demand_position_m},
+    {"demand_velocity_m_s", &TraceRow::demand_velocity_m_s},
+    {"demand_acceleration_m_s2", &TraceRow::demand_acceleration_m_s2},
+    {"demand_jerk_m_s3", &TraceRow::demand_jerk_m_s3},
+    {"raw_demand_m", &TraceRow::raw_demand_m},
+    {"position_m", &TraceRow::position_m},
+    {"velocity_m_s", &TraceRow::velocity_m_s},
+    {"acceleration_m_s2", &TraceRow::acceleration_m_s2},
+    {"load_position_m", &TraceRow::load_position_m},
+    {"chamber_pressure_1_Pa", &TraceRow::chamber_pressure_1_Pa},
+    {"chamber_pressure_2_Pa", &TraceRow::chamber_pressure_2_Pa},
+    {"spool_position_m", &TraceRow::spool_position_m},
+    {"rod_force_N", &TraceRow::rod_force_N},
+    {"measured_position_m", &TraceRow::measured_position_m},
+    {"measured_force_N", &TraceRow::measured_force_N},
+    {"measured_pressure_1_Pa", &TraceRow::measured_pressure_1_Pa},
+    {"measured_pressure_2_Pa", &TraceRow::measured_pressure_2_Pa},
+    {"measured_spool_m", &TraceRow::measured_spool_m},
+    {"estimated_position_m", &TraceRow::estimated_position_m},
+    {"estimated_velocity_m_s", &TraceRow::estimated_velocity_m_s},
+    {"estimated_acceleration_m_s2", &TraceRow::estimated_acceleration_m_s2},
+    {"estimated_mass_ratio", &TraceRow::estimated_mass_ratio},
+    {"spool_demand_m", &TraceRow::spool_demand_m},
+    {"smc_surface_m_s2", &TraceRow::smc_surface_m_s2},
+    {"smc_boundary_layer_m_s2", &TraceRow::smc_boundary_layer_m_s2},
+    {"smc_switching_gain_m_s3", &TraceRow::smc_switching_gain_m_s3},
+    {"smc_equivalent_control_m_s3", &TraceRow::smc_equivalent_control_m_s3},
+    {"smc_demanded_gain_m_s3", &TraceRow::smc_demanded_gain_m_s3},
+    {"linear_loop_demand_m", &TraceRow::linear_loop_demand_m},
+    {"linear_proportional_m", &TraceRow::linear_proportional_m},
+    {"linear_acceleration_m", &TraceRow::linear_acceleration_m},
+};
+
+// One stepped-sine segment: frequency, start, and the measurement window.
+struct Segment {
+  double frequency_hz, start_s, measure_from_s, end_s;
+};
+
+std::vector<Segment> sweep_segments(const DemandSpec& d) {
+  std::vector<Segment> segments;
+  double t = d.start_time_s;
+  for (double f : d.sweep_frequencies_hz()) {
+    const int settle =
+        std::max(d.settle_cycles, static_cast<int>(std::ceil(d.settle_min_s * f - 1e-9)));
+    const int measure =
+        std::max(d.measure_cycles, static_cast<int>(std::ceil(d.measure_min_s * f - 1e-9)));
+    segments.push_back({f, t, t + settle / f, t + (settle + measure) / f});
+    t = segments.back().end_s;
+  }
+  return segments;
+}
+
+Demand sine(double t, double start_m, double amplitude_m, double f) {
+  if (t <= 0.0) return {start_m, 0.0, 0.0, 0.0};
+  const double w = 2.0 * std::numbers::pi * f;
+  const double s = std::sin(w * t), c = std::cos(w * t);
+  return {start_m + amplitude_m * s, amplitude_m * w * c, -amplitude_m * w * w * s,
+          -amplitude_m * w * w * w * c};
+}
+
+// Estimator configuration for the sensor choice: with ideal sensors the encoder value is
+// exact and new every period, so the filter is designed for that (1 nm "resolution").
+control::StateEstimator::Params estimator_params(const Scenario& s, double period_s) {
+  control::StateEstimator::Params p = s.estimator;
+  p.period_s = period_s;
+  if (s.sensors == SensorChoice::kIdeal) {
+    p.position_sample_period_s = period_s;
+    p.position_resolution_m = 1e-9;
+    p.position_noise_std_m = 0.0;
+  }
+  return p;
+}
+
+}  // namespace
+
+std::string trace_csv_header() {
+  std::string header;
+  for (const auto& column : kColumns) header += std::string(column.name) + ",";
+  return header + "smc_region,spool_saturated";
+}
+
+void write_trace_csv(const std::string& path, const std::vector<TraceRow>& trace, int decimation) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error(path + ": cannot write the file");
+  out << trace_csv_header() << '\n';
+  char buffer[32];
+  for (std::size_t i = 0; i < trace.size();
+       i += static_cast<std::size_t>(std::max(1, decimation))) {
+    const TraceRow& row = trace[i];
+    for (const auto& column : kColumns) {
+      std::snprintf(buffer, sizeof buffer, "%.9g,", row.*column.member);
+      out << buffer;
+    }
+    out << row.smc_region << ',' << (row.spool_saturated ? 1 : 0) << '\n';
+  }
+}
+
+RunResult run_scenario(const Scenario& scenario, bool keep_trace) {
+  scenario.validate();
+  const auto wall_start = std::chrono::steady_clock::now();
+  const plant::PlantParams plant_p = plant_params(scenario);
+  const plant::PlantParams nominal_p = nominal_params(scenario);
+  plant::SimulatedPlant plant(plant_p, scenario.start_position_m);
+  const control::NominalModel model(nominal_p);
+  const double dt = plant.control_period_s();
+  control::StateEstimator estimator(model, estimator_params(scenario, dt));
+  std::unique_ptr<control::SlidingModeController> smc;
+  std::unique_ptr<control::LinearController> linear;
+  if (scenario.controller == ControllerChoice::kSlidingMode) {
+    smc = std::make_unique<control::SlidingModeController>(model, scenario.smc);
+  } else {
+    linear = std::make_unique<control::LinearController>(model, scenario.linear);
+  }
+  const DemandSpec& d = scenario.demand;
+  control::LinearDemandFilter filter(control::LinearDemandFilter::Params{d.pole_hz});
+  filter.reset(scenario.start_position_m);
+  control::ConstrainedTrajectoryGenerator trajectory(model, d.trajectory);
+  trajectory.reset(scenario.start_position_m);
+  const std::vector<Segment> segments =
+      d.kind == DemandKind::kSteppedSine ? sweep_segments(d) : std::vector<Segment>{};
+
+  const double duration = scenario.total_duration_s();
+  const auto periods = static_cast<long>(std::lround(duration / dt));
+  const double y0 = scenario.start_position_m;
+  const double target = y0 + d.amplitude_m;
+  RunResult result;
+  RunSummary& sum = result.summary;
+  sum.controller = scenario.controller;
+  sum.demand = d.kind;
+  sum.duration_s = duration;
+  std::vector<double> t_log, y_log, r_log;
+  t_log.reserve(static_cast<std::size_t>(periods));
+  y_log.reserve(static_cast<std::size_t>(periods));
+  r_log.reserve(static_cast<std::size_t>(periods));
+  if (keep_trace) result.trace.reserve(static_cast<std::size_t>(periods));
+  long saturated = 0;
+  double error_sq = 0.0;
+  long error_count = 0;
+  std::size_t segment = 0;
+  bool diverged = false;
+  for (long i = 0; i < periods; ++i) {
+    const double t = static_cast<double>(i) * dt;
+    const plant::SensorFrame& frame = plant.sensor_frame();
+    const control::StateEstimate estimate = estimator.step(frame, dt);
+    // Demand for this period.
+    Demand demand;
+    double raw = y0;
+    switch (d.kind) {
+      case DemandKind::kStep:
+      case DemandKind::kRamp: {
+        const double since = t - d.start_time_s;
+        if (d.kind == DemandKind::kStep) {
+          raw = since >= 0.0 ? target : y0;
+        } else {
+          const double travel =
+              std::min(d.ramp_velocity_m_s * std::max(since, 0.0), std::abs(d.amplitude_m));
+          raw = y0 + std::copysign(travel, d.amplitude_m);
+        }
+        if (d.shaping == Shaping::kRaw) {
+          const bool ramping = d.kind == DemandKind::kRamp && since >= 0.0 &&
+                               std::abs(raw - y0) < std::abs(d.amplitude_m);
+          demand = {raw, ramping ? std::copysign(d.ramp_velocity_m_s, d.amplitude_m) : 0.0, 0.0,
+                    0.0};
+        } else if (d.shaping == Shaping::kFourPole) {
+          demand = filter.step(raw, dt);
+        } else {
+          demand =
+              trajectory.step(raw, frame.supply_pressure_Pa, frame.return_pressure_Pa, dt).demand;
+        }
+        break;
+      }
+      case DemandKind::kSine:
+        demand = sine(t - d.start_time_s, y0, d.amplitude_m, d.frequency_hz);
+        raw = demand.position_m;
+        break;
+      case DemandKind::kSteppedSine:
+        while (segment + 1 < segments.size() && t >= segments[segment].end_s) ++segment;
+        demand =
+            sine(t - segments[segment].start_s, y0, d.amplitude_m, segments[segment].frequency_hz);
+        raw = demand.position_m;
+        break;
+    }
+    TraceRow row;
+    if (smc) {
+      const control::SmcOutput out = smc->step(frame, estimate, demand, dt);
+      row.spool_demand_m = out.spool_demand_m;
+      row.smc_surface_m_s2 = out.surface_m_s2;
+      row.smc_boundary_layer_m_s2 = out.boundary_layer_m_s2;
+      row.smc_switching_gain_m_s3 = out.switching_gain_m_s3;
+      row.smc_equivalent_control_m_s3 = out.equivalent_control_m_s3;
+      row.smc_demanded_gain_m_s3 = out.demanded_gain_m_s3;
+      row.smc_region = out.inversion_region;
+      row.spool_saturated = out.spool_saturated;
+    } else {
+      const control::LinearOutput out = linear->step(frame, estimate, demand, dt);
+      row.spool_demand_m = out.spool_demand_m;
+      row.linear_loop_demand_m = out.loop_demand_m;
+      row.linear_proportional_m = out.proportional_term_m;
+      row.linear_acceleration_m = out.acceleration_term_m;
+      row.spool_saturated = out.spool_saturated;
+    }
+    plant.apply_valve_command(row.spool_demand_m);
+    plant.advance();
+    const plant::StateVector& x = plant.state();
+    const plant::PlantSignals signals = plant.signals();
+    row.time_s = t + dt;
+    row.demand_position_m = demand.position_m;
+    row.demand_velocity_m_s = demand.velocity_m_s;
+    row.demand_acceleration_m_s2 = demand.acceleration_m_s2;
+    row.demand_jerk_m_s3 = demand.jerk_m_s3;
+    row.raw_demand_m = raw;
+    row.position_m = x[plant::kPistonPosition];
+    row.velocity_m_s = x[plant::kPistonVelocity];
+    row.acceleration_m_s2 = signals.piston_acceleration_m_s2;
+    row.load_position_m = x[plant::kLoadPosition];
+    row.chamber_pressure_1_Pa = x[plant::kChamberPressure1];
+    row.chamber_pressure_2_Pa = x[plant::kChamberPressure2];
+    row.spool_position_m = x[plant::kSpoolPosition];
+    row.rod_force_N = signals.rod_force_N;
+    const plant::SensorFrame& read = plant.sensor_frame();
+    row.measured_position_m = read.piston_position_m;
+    row.measured_force_N = read.force_N;
+    row.measured_pressure_1_Pa = read.chamber_pressure_1_Pa;
+    row.measured_pressure_2_Pa = read.chamber_pressure_2_Pa;
+    row.measured_spool_m = read.spool_position_m;
+    row.estimated_position_m = estimate.position_m;
+    row.estimated_velocity_m_s = estimate.velocity_m_s;
+    row.estimated_acceleration_m_s2 = estimate.acceleration_m_s2;
+    row.estimated_mass_ratio = estimator.output().mass_ratio;
+
+    t_log.push_back(row.time_s);
+    y_log.push_back(row.position_m);
+    r_log.push_back(row.demand_position_m);
+    if (row.spool_saturated) ++saturated;
+    if (t >= d.start_time_s) {
+      const double e = row.position_m - row.demand_position_m;
+      error_sq += e * e;
+      ++error_count;
+      sum.peak_velocity_m_s = std::max(sum.peak_velocity_m_s, std::abs(row.velocity_m_s));
+      sum.peak_acceleration_m_s2 =
+          std::max(sum.peak_acceleration_m_s2, std::abs(row.acceleration_m_s2));
+      sum.peak_demand_velocity_m_s =
+          std::max(sum.peak_demand_velocity_m_s, std::abs(row.demand_velocity_m_s));
+      sum.peak_demand_acceleration_m_s2 =
+          std::max(sum.peak_demand_acceleration_m_s2, std::abs(row.demand_acceleration_m_s2));
+      sum.peak_force_N = std::max(sum.peak_force_N, std::abs(row.rod_force_N));
+    }
+    if (keep_trace) result.trace.push_back(row);
+    if (!std::isfinite(row.position_m)) {
+      diverged = true;
+      break;
+    }
+  }
+  sum.spool_saturated_fraction =
+      periods > 0 ? static_cast<double>(saturated) / static_cast<double>(periods) : 0.0;
+  sum.rms_tracking_error_m = error_count > 0 ? std::sqrt(error_sq / error_count) : 0.0;
+
+  if (d.kind == DemandKind::kStep || d.kind == DemandKind::kRamp) {
+    if (!diverged) {
+      sum.step = step_metrics(t_log, y_log, d.start_time_s, y0, d.amplitude_m,
+                              std::min(kStabilityWindow_s, 0.5 * duration));
+      sum.final_peak_to_peak_m = sum.step->final_peak_to_peak_m;
+      if (sum.step->settled) sum.time_to_target_s = sum.step->settling_time_s;
+    }
+  } else {
+    // Sine: peak-to-peak of the error over the last window (a limit cycle would show there).
+    double lo = INFINITY, hi = -INFINITY;
+    for (std::size_t i = 0; i < t_log.size(); ++i) {
+      if (t_log[i] < t_log.back() - kStabilityWindow_s) continue;
+      lo = std::min(lo, y_log[i] - r_log[i]);
+      hi = std::max(hi, y_log[i] - r_log[i]);
+    }
+    sum.final_peak_to_peak_m = hi - lo;
+  }
+  sum.unstable = diverged || !std::isfinite(sum.final_peak_to_peak_m) ||
+                 ((d.kind == DemandKind::kStep || d.kind == DemandKind::kRamp) &&
+                  sum.final_peak_to_peak_m > kSustainedOscillation_m);
+
+  const auto fit = [&](double f, double from, double to) {
+    const Sinusoid y = fit_sinusoid(t_log, y_log, f, from, to);
+    const Sinusoid r = fit_sinusoid(t_log, r_log, f, from, to);
+    double phase = y.phase_rad - r.phase_rad;
+    while (phase > std::numbers::pi) phase -= 2.0 * std::numbers::pi;
+    while (phase <= -std::numbers::pi) phase += 2.0 * std::numbers::pi;
+    return FrequencyPoint{f, y.amplitude / r.amplitude, phase};
+  };
+  if (!diverged && d.kind == DemandKind::kSine) {
+    // Whole cycles after settling: the second half of the run, rounded to cycles.
+    const double cycle = 1.0 / d.frequency_hz;
+    const double end = duration;
+    const double cycles = std::floor((end - d.start_time_s) / 2.0 / cycle);
+    if (cycles >= 1.0)
+      sum.frequency_response.push_back(fit(d.frequency_hz, end - cycles * cycle, end));
+  }
+  if (!diverged && d.kind == DemandKind::kSteppedSine) {
+    for (const Segment& s : segments) {
+      sum.frequency_response.push_back(fit(s.frequency_hz, s.measure_from_s, s.end_s - 0.5 * dt));
+    }
+    unwrap_phase(sum.frequency_response);
+    sum.bandwidth_hz = bandwidth_hz(sum.frequency_response);
+    sum.phase_90_hz = phase_crossing_hz(sum.frequency_response, -std::numbers::pi / 2.0);
+    if (const auto p = phase_at_hz(sum.frequency_response, 50.0)) {
+      sum.phase_at_50hz_deg = *p * 180.0 / std::numbers::pi;
+    }
+  }
+  sum.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return result;
+}
+
+namespace {
+
+std::string number_or_null(double v, double scale = 1.0) {
+  if (!std::isfinite(v)) return "null";
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.6g", v * scale);
+  return buffer;
+}
+std::string number_or_null(const std::optional<double>& v, double scale = 1.0) {
+  return v ? number_or_null(*v, scale) : "null";
+}
+
+}  // namespace
+
+std::string format_summary(const RunSummary& s) {
+  std::ostringstream out;
+  out << "controller " << to_string(s.controller) << ", demand " << to_string(s.demand) << ", "
+      << s.duration_s << " s simulated in " << s.wall_time_s << " s\n";
+  if (s.step) {
+    out << "  rise (10-90%) " << number_or_null(s.step->rise_time_s, 1e3) << " ms, 2% settling "
+        << number_or_null(s.step->settling_time_s, 1e3) << " ms, overshoot "
+        << number_or_null(s.step->overshoot_pct) << " %\n";
+  }
+  out << "  peak velocity " << s.peak_velocity_m_s << " m/s (demand " << s.peak_demand_velocity_m_s
+      << "), peak acceleration " << s.peak_acceleration_m_s2 << " m/s^2 (demand "
+      << s.peak_demand_acceleration_m_s2 << "), peak rod force " << s.peak_force_N << " N\n";
+  out << "  rms tracking error " << s.rms_tracking_error_m * 1e6 << " um, spool saturated "
+      << s.spool_saturated_fraction * 100.0 << " % of periods\n";
+  out << "  peak-to-peak over the last 100 ms " << s.final_peak_to_peak_m * 1e6
+      << " um: " << (s.unstable ? "UNSTABLE (sustained or growing oscillation > 5 um)" : "stable")
+      << "\n";
+  for (const auto& p : s.frequency_response) {
+    out << "  " << p.frequency_hz << " Hz: gain " << p.gain_dB() << " dB, phase "
+        << p.phase_rad * 180.0 / std::numbers::pi << " deg\n";
+  }
+  if (s.demand == DemandKind::kSteppedSine) {
+    out << "  -3 dB bandwidth " << number_or_null(s.bandwidth_hz) << " Hz, -90 deg at "
+        << number_or_null(s.phase_90_hz) << " Hz, phase at 50 Hz "
+        << number_or_null(s.phase_at_50hz_deg) << " deg\n";
+  }
+  return out.str();
+}
+
+std::string summary_json(const RunSummary& s, int indent) {
+  const std::string pad(static_cast<std::size_t>(indent) + 2, ' ');
+  std::ostringstream out;
+  out << "{\n";
+  out << pad << "\"controller\": \"" << to_string(s.controller) << "\",\n";
+  out << pad << "\"demand\": \"" << to_string(s.demand) << "\",\n";
+  out << pad << "\"duration_s\": " << number_or_null(s.duration_s) << ",\n";
+  out << pad << "\"wall_time_s\": " << number_or_null(s.wall_time_s) << ",\n";
+  out << pad << "\"rise_time_s\": " << (s.step ? number_or_null(s.step->rise_time_s) : "null")
+      << ",\n";
+  out << pad
+      << "\"settling_time_s\": " << (s.step ? number_or_null(s.step->settling_time_s) : "null")
+      << ",\n";
+  out << pad << "\"overshoot_pct\": " << (s.step ? number_or_null(s.step->overshoot_pct) : "null")
+      << ",\n";
+  out << pad << "\"final_peak_to_peak_m\": " << number_or_null(s.final_peak_to_peak_m) << ",\n";
+  out << pad << "\"unstable\": " << (s.unstable ? "true" : "false") << ",\n";
+  out << pad << "\"peak_velocity_m_s\": " << number_or_null(s.peak_velocity_m_s) << ",\n";
+  out << pad << "\"peak_acceleration_m_s2\": " << number_or_null(s.peak_acceleration_m_s2) << ",\n";
+  out << pad << "\"peak_force_N\": " << number_or_null(s.peak_force_N) << ",\n";
+  out << pad << "\"rms_tracking_error_m\": " << number_or_null(s.rms_tracking_error_m) << ",\n";
+  out << pad << "\"spool_saturated_fraction\": " << number_or_null(s.spool_saturated_fraction)
+      << ",\n";
+  out << pad << "\"bandwidth_hz\": " << number_or_null(s.bandwidth_hz) << ",\n";
+  out << pad << "\"phase_90_hz\": " << number_or_null(s.phase_90_hz) << ",\n";
+  out << pad << "\"phase_at_50hz_deg\": " << number_or_null(s.phase_at_50hz_deg) << ",\n";
+  out << pad << "\"frequency_response\": [";
+  for (std::size_t i = 0; i < s.frequency_response.size(); ++i) {
+    const auto& p = s.frequency_response[i];
+    out << (i ? ", " : "") << "{\"frequency_hz\": " << number_or_null(p.frequency_hz)
+        << ", \"gain_dB\": " << number_or_null(p.gain_dB())
+        << ", \"phase_deg\": " << number_or_null(p.phase_rad * 180.0 / std::numbers::pi) << "}";
+  }
+  out << "]\n" << std::string(static_cast<std::size_t>(indent), ' ') << "}";
+  return out.str();
+}
+
+}  // namespace isa::sim
