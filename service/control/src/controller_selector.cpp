@@ -9,12 +9,7 @@ void ControllerSelector::Params::describe(config::FieldVisitor& v) {
   v.number("transfer_time_constant_s", transfer_time_constant_s, {1e-4, 10.0});
 }
 
-void ControllerSelector::Params::validate() const {
-  Params copy = *this;
-  config::RangeValidator validator("controller selector");
-  copy.describe(validator);
-  validator.throw_if_problems();
-}
+void ControllerSelector::Params::validate() const { config::validate_fields(*this, "controller selector"); }
 
 namespace {
 const ControllerSelector::Params& validated(const ControllerSelector::Params& params) {

@@ -46,12 +46,7 @@ void LinearTuning::describe(config::FieldVisitor& v) {
   v.flag("dual_gain_compensation", dual_gain_compensation);
 }
 
-void LinearTuning::validate() const {
-  LinearTuning copy = *this;
-  config::RangeValidator validator("linear tuning");
-  copy.describe(validator);
-  validator.throw_if_problems();
-}
+void LinearTuning::validate() const { config::validate_fields(*this, "linear tuning"); }
 
 double LinearDesign::gain_margin_dB() const {
   return 20.0 * std::log10(gain_margin);

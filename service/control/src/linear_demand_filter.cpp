@@ -9,12 +9,7 @@ void LinearDemandFilter::Params::describe(config::FieldVisitor& v) {
   v.number("pole_frequency_hz", pole_frequency_hz, {0.01, 5000.0});
 }
 
-void LinearDemandFilter::Params::validate() const {
-  Params copy = *this;
-  config::RangeValidator validator("linear demand filter");
-  copy.describe(validator);
-  validator.throw_if_problems();
-}
+void LinearDemandFilter::Params::validate() const { config::validate_fields(*this, "linear demand filter"); }
 
 namespace {
 const LinearDemandFilter::Params& validated(const LinearDemandFilter::Params& params) {

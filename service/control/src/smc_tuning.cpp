@@ -9,11 +9,6 @@ void SmcTuning::describe(config::FieldVisitor& v) {
   v.number("g_factor", g_factor, {0.0, 10.0});
 }
 
-void SmcTuning::validate() const {
-  SmcTuning copy = *this;
-  config::RangeValidator validator("smc tuning");
-  copy.describe(validator);
-  validator.throw_if_problems();
-}
+void SmcTuning::validate() const { config::validate_fields(*this, "smc tuning"); }
 
 }  // namespace isa::control

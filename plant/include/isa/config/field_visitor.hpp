@@ -66,4 +66,14 @@ class RangeValidator final : public FieldVisitor {
   std::vector<std::string> problems_;
 };
 
+// Validates a parameter set that has `void describe(FieldVisitor&)`: every field against its
+// range; throws ConfigError naming each problem, prefixed with `origin`.
+template <class Described>
+void validate_fields(const Described& params, std::string origin) {
+  Described copy = params;
+  RangeValidator validator(std::move(origin));
+  copy.describe(validator);
+  validator.throw_if_problems();
+}
+
 }  // namespace isa::config
