@@ -15,6 +15,7 @@
 #include "allocation_counter.hpp"
 #include "isa/plant/simulated_plant.hpp"
 #include "linear_loop.hpp"
+#include "validation_message.hpp"
 
 namespace isa::control {
 namespace {
@@ -177,14 +178,7 @@ testing::LoopTrace linear_step_response(const LinearisedLoop& l, double amplitud
   return trace;
 }
 
-std::string rejection(const LinearTuning& tuning) {
-  try {
-    tuning.validate();
-  } catch (const config::ConfigError& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::validation_message;
 
 TEST(LinearControllerDesign, GainsComeFromTheNominalModel) {
   const plant::PlantParams p = plant::default_plant_params();
@@ -361,19 +355,20 @@ TEST(LinearController, DualGainCompensation) {
 }
 
 TEST(LinearTuning, RejectionNamesFieldValueAndRange) {
-  EXPECT_EQ(rejection(LinearTuning{}), "");
+  EXPECT_EQ(validation_message(LinearTuning{}), "");
   LinearTuning t;
   t.damping_ratio = 5.0;
-  EXPECT_NE(rejection(t).find("damping_ratio = 5 is outside the allowed range [0.1, 2]"),
+  EXPECT_NE(validation_message(t).find("damping_ratio = 5 is outside the allowed range [0.1, 2]"),
             std::string::npos)
-      << rejection(t);
+      << validation_message(t);
   t = LinearTuning{};
   t.phase_margin_rad = 0.0;
-  EXPECT_NE(rejection(t).find("phase_margin_rad = 0 is outside the allowed range [0.174"),
+  EXPECT_NE(validation_message(t).find("phase_margin_rad = 0 is outside the allowed range [0.174"),
             std::string::npos)
-      << rejection(t);
+      << validation_message(t);
   t.damping_ratio = NAN;
-  EXPECT_NE(rejection(t).find("damping_ratio = nan"), std::string::npos) << rejection(t);
+  EXPECT_NE(validation_message(t).find("damping_ratio = nan"), std::string::npos)
+      << validation_message(t);
   const NominalModel model(plant::default_plant_params());
   EXPECT_THROW(LinearController(model, t), config::ConfigError);
   LinearController linear(model, LinearTuning{});

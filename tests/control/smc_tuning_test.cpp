@@ -8,18 +8,12 @@
 #include "allocation_counter.hpp"
 #include "closed_loop.hpp"
 #include "isa/control/sliding_mode_controller.hpp"
+#include "validation_message.hpp"
 
 namespace isa::control {
 namespace {
 
-std::string rejection(const SmcTuning& tuning) {
-  try {
-    tuning.validate();
-  } catch (const config::ConfigError& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::validation_message;
 
 TEST(SmcTuning, DefaultsAreThePapersAndValid) {
   const SmcTuning t;
@@ -27,28 +21,28 @@ TEST(SmcTuning, DefaultsAreThePapersAndValid) {
   EXPECT_DOUBLE_EQ(t.eta_m_s3, 500.0);
   EXPECT_DOUBLE_EQ(t.gain_bound, 1.48);
   EXPECT_DOUBLE_EQ(t.g_factor, 0.32);
-  EXPECT_EQ(rejection(t), "");
+  EXPECT_EQ(validation_message(t), "");
 }
 
 TEST(SmcTuning, RejectionNamesFieldValueAndRange) {
   SmcTuning t;
   t.lambda_rad_s = -1.0;
-  EXPECT_NE(rejection(t).find("lambda_rad_s = -1 is outside the allowed range [0.001, "),
+  EXPECT_NE(validation_message(t).find("lambda_rad_s = -1 is outside the allowed range [0.001, "),
             std::string::npos)
-      << rejection(t);
+      << validation_message(t);
   t = SmcTuning{};
   t.lambda_rad_s = 2.0 * SmcTuning::kMaxLambda_rad_s;
-  EXPECT_NE(rejection(t).find("lambda_rad_s"), std::string::npos);
+  EXPECT_NE(validation_message(t).find("lambda_rad_s"), std::string::npos);
   t = SmcTuning{};
   t.gain_bound = 0.9;
-  EXPECT_NE(rejection(t).find("gain_bound = 0.9 is outside the allowed range [1, 10]"),
+  EXPECT_NE(validation_message(t).find("gain_bound = 0.9 is outside the allowed range [1, 10]"),
             std::string::npos);
   t = SmcTuning{};
   t.eta_m_s3 = -5.0;
-  EXPECT_NE(rejection(t).find("eta_m_s3 = -5"), std::string::npos);
+  EXPECT_NE(validation_message(t).find("eta_m_s3 = -5"), std::string::npos);
   t = SmcTuning{};
   t.g_factor = NAN;
-  EXPECT_NE(rejection(t).find("g_factor = nan"), std::string::npos);
+  EXPECT_NE(validation_message(t).find("g_factor = nan"), std::string::npos);
   // Constructing or retuning with a bad tuning throws; the controller keeps its tuning.
   const NominalModel model(plant::default_plant_params());
   EXPECT_THROW(SlidingModeController(model, t), config::ConfigError);

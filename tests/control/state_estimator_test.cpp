@@ -29,6 +29,7 @@
 #include "isa/config/field_visitor.hpp"
 #include "isa/plant/parameters.hpp"
 #include "isa/plant/simulated_plant.hpp"
+#include "validation_message.hpp"
 
 namespace isa::control {
 namespace {
@@ -638,14 +639,7 @@ TEST(StateEstimatorRealTime, StepAllocatesNothing) {
 
 // --- Configuration ----------------------------------------------------------------------------
 
-std::string config_error(const StateEstimator::Params& params) {
-  try {
-    params.validate();
-  } catch (const config::ConfigError& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::validation_message;
 
 TEST(StateEstimatorParams, DefaultsAreValid) {
   EXPECT_NO_THROW(StateEstimator::Params{}.validate());
@@ -654,40 +648,42 @@ TEST(StateEstimatorParams, DefaultsAreValid) {
 TEST(StateEstimatorParams, RejectionNamesFieldValueAndRange) {
   StateEstimator::Params p;
   p.period_s = -1e-4;
-  EXPECT_EQ(config_error(p),
+  EXPECT_EQ(validation_message(p),
             "state estimator parameters: period_s = -1e-04 is outside the allowed range "
             "[1e-06, 0.01]");
   p = {};
   p.disturbance_jerk_density_m_s3_rt_Hz = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_NE(config_error(p).find("disturbance_jerk_density_m_s3_rt_Hz = nan is outside the "
-                                 "allowed range [0.001, 1e+05]"),
+  EXPECT_NE(validation_message(p).find("disturbance_jerk_density_m_s3_rt_Hz = nan is outside the "
+                                       "allowed range [0.001, 1e+05]"),
             std::string::npos)
-      << config_error(p);
+      << validation_message(p);
   p = {};
   p.force_source = static_cast<StateEstimator::ForceSource>(3);
-  EXPECT_NE(config_error(p).find("force_source = 3 is outside the allowed range [0, 1]"),
+  EXPECT_NE(validation_message(p).find("force_source = 3 is outside the allowed range [0, 1]"),
             std::string::npos);
   p = {};
   p.mass_ratio_min = 1.5;
-  EXPECT_NE(config_error(p).find("mass_ratio_min = 1.5 is outside the allowed range [0.01, 1]"),
-            std::string::npos);
+  EXPECT_NE(
+      validation_message(p).find("mass_ratio_min = 1.5 is outside the allowed range [0.01, 1]"),
+      std::string::npos);
 }
 
 TEST(StateEstimatorParams, CrossFieldRulesNameBothFields) {
   StateEstimator::Params p;
   p.position_latency_s = 2e-3;
-  EXPECT_EQ(config_error(p),
+  EXPECT_EQ(validation_message(p),
             "state estimator parameters: position_latency_s = 0.002 must not exceed "
             "position_sample_period_s = 0.001");
   p = {};
   p.position_sample_period_s = 50e-6;
-  EXPECT_NE(config_error(p).find("position_sample_period_s = 5e-05 must be at least period_s = "
+  EXPECT_NE(
+      validation_message(p).find("position_sample_period_s = 5e-05 must be at least period_s = "
                                  "1e-04"),
-            std::string::npos)
-      << config_error(p);
+      std::string::npos)
+      << validation_message(p);
   p = {};
   p.position_resolution_m = 0.0;
-  EXPECT_NE(config_error(p).find("position_resolution_m = 0"), std::string::npos);
+  EXPECT_NE(validation_message(p).find("position_resolution_m = 0"), std::string::npos);
 }
 
 TEST(StateEstimatorParams, EveryProblemIsReportedAtOnce) {
@@ -695,7 +691,7 @@ TEST(StateEstimatorParams, EveryProblemIsReportedAtOnce) {
   p.period_s = 0.0;
   p.force_noise_std_N = -1.0;
   p.max_period_s = 10.0;
-  const std::string message = config_error(p);
+  const std::string message = validation_message(p);
   EXPECT_NE(message.find("period_s = 0"), std::string::npos);
   EXPECT_NE(message.find("force_noise_std_N = -1"), std::string::npos);
   EXPECT_NE(message.find("max_period_s = 10"), std::string::npos);
