@@ -4,6 +4,7 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <chrono>
 #include <vector>
 
 namespace isa::bench {
@@ -50,6 +51,29 @@ class LatencyRecorder {
  private:
   std::vector<double> seconds_;
 };
+
+// The benchmark loop shared by every group: `restart_if_needed()` runs first in each
+// iteration, untimed (it pauses the timer itself when it has work); `update()` is the measured
+// work, timed per call for the Latency variants (time_each, with UseManualTime).
+template <class Restart, class Update>
+void time_updates(benchmark::State& state, bool time_each, Restart&& restart_if_needed,
+                  Update&& update) {
+  LatencyRecorder latency(state);
+  for (auto _ : state) {
+    restart_if_needed();
+    if (time_each) {
+      const auto start = std::chrono::steady_clock::now();
+      update();
+      const double seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      state.SetIterationTime(seconds);
+      latency.add(seconds);
+    } else {
+      update();
+    }
+  }
+  if (time_each) latency.report(state);
+}
 
 // Benchmark groups, each preparing its data and registering its benchmarks (main.cpp).
 void register_plant_benchmarks();

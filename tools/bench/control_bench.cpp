@@ -8,7 +8,6 @@
 // (the replay restarts, untimed, at the end of the trace); the Latency variant times each
 // update and reports its median, 99th percentile and maximum.
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -87,35 +86,22 @@ void run_updates(benchmark::State& state, bool time_each) {
   control::StateEstimator estimator(model, control::StateEstimator::Params{});
   control::SlidingModeController smc(model, control::SmcTuning{});
   const double dt = t.params.integration.control_period_s;
-  LatencyRecorder latency(state);
   std::size_t k = 0;
   double sink = 0.0;
-  for (auto _ : state) {
-    if (k == t.frames.size()) {  // trace over: start it again, untimed
-      state.PauseTiming();
-      estimator.reset(t.frames.front());
-      smc.reset(t.demands.front());
-      k = 0;
-      state.ResumeTiming();
-    }
-    const auto update = [&] {
-      const control::StateEstimate estimate = estimator.step(t.frames[k], dt);
-      sink += smc.step(t.frames[k], estimate, t.demands[k], dt).spool_demand_m;
-      ++k;
-    };
-    if (time_each) {
-      const auto start = std::chrono::steady_clock::now();
-      update();
-      const double seconds =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      state.SetIterationTime(seconds);
-      latency.add(seconds);
-    } else {
-      update();
-    }
-  }
+  const auto restart_if_needed = [&] {
+    if (k < t.frames.size()) return;
+    state.PauseTiming();  // trace over: start it again, untimed
+    estimator.reset(t.frames.front());
+    smc.reset(t.demands.front());
+    k = 0;
+    state.ResumeTiming();
+  };
+  time_updates(state, time_each, restart_if_needed, [&] {
+    const control::StateEstimate estimate = estimator.step(t.frames[k], dt);
+    sink += smc.step(t.frames[k], estimate, t.demands[k], dt).spool_demand_m;
+    ++k;
+  });
   benchmark::DoNotOptimize(sink);
-  if (time_each) latency.report(state);
 }
 
 }  // namespace

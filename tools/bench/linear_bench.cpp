@@ -8,7 +8,6 @@
 // first run of a benchmark that needs it. The Latency variants time each update and report
 // its median, 99th percentile and maximum.
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -69,20 +68,8 @@ const LinearTrace& linear_trace() {
 // Times `update` once per iteration, or each update for the Latency variants.
 template <typename F>
 void run(benchmark::State& state, bool time_each, F&& update) {
-  LatencyRecorder latency(state);
-  for (auto _ : state) {
-    if (time_each) {
-      const auto start = std::chrono::steady_clock::now();
-      update();
-      const double seconds =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      state.SetIterationTime(seconds);
-      latency.add(seconds);
-    } else {
-      update();
-    }
-  }
-  if (time_each) latency.report(state);
+  time_updates(
+      state, time_each, [] {}, update);
 }
 
 void linear_updates(benchmark::State& state, bool time_each) {

@@ -20,7 +20,6 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <exception>
@@ -120,32 +119,21 @@ void run_periods(benchmark::State& state, const Make& make, bool time_each_perio
   const Scenario& s = scenario();
   auto solver = make();
   std::size_t k = 0;
-  isa::bench::LatencyRecorder latency(state);
-  for (auto _ : state) {
-    if (k == s.demands.size()) {  // scenario over: start it again, untimed
-      state.PauseTiming();
-      solver = make();
-      k = 0;
-      state.ResumeTiming();
-    }
-    if (time_each_period) {
-      const auto start = std::chrono::steady_clock::now();
-      solver->apply_valve_command(s.demands[k++]);
-      solver->advance();
-      const double dt =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      state.SetIterationTime(dt);
-      latency.add(dt);
-    } else {
-      solver->apply_valve_command(s.demands[k++]);
-      solver->advance();
-    }
-  }
+  const auto restart_if_needed = [&] {
+    if (k < s.demands.size()) return;
+    state.PauseTiming();  // scenario over: start it again, untimed
+    solver = make();
+    k = 0;
+    state.ResumeTiming();
+  };
+  isa::bench::time_updates(state, time_each_period, restart_if_needed, [&] {
+    solver->apply_valve_command(s.demands[k++]);
+    solver->advance();
+  });
   benchmark::DoNotOptimize(solver->state());
   // rtf = iterations * period / (CPU time, or the measured time with UseManualTime).
   state.counters["rtf"] = benchmark::Counter(static_cast<double>(state.iterations()) * s.period_s(),
                                              benchmark::Counter::kIsRate);
-  if (time_each_period) latency.report(state);
 }
 
 void register_benchmarks() {
