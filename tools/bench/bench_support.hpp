@@ -7,6 +7,10 @@
 #include <chrono>
 #include <vector>
 
+#include "isa/control/demand.hpp"
+#include "isa/plant/parameters.hpp"
+#include "isa/plant/sensor_frame.hpp"
+
 namespace isa::bench {
 
 inline double percentile(std::vector<double> values, double fraction) {
@@ -74,6 +78,16 @@ void time_updates(benchmark::State& state, bool time_each, Restart&& restart_if_
   }
   if (time_each) latency.report(state);
 }
+
+// The closed-loop trace every controller benchmark replays: the SMC on the simulated plant
+// (Table 4 sensors, seeded noise, 77 kg) through shaped steps of 4 and 30 mm both ways,
+// visiting all six inversion regions (control_bench.cpp). Recorded once, on first use.
+struct ControlTrace {
+  plant::PlantParams params;
+  std::vector<plant::SensorFrame> frames;
+  std::vector<control::Demand> demands;
+};
+const ControlTrace& control_trace();
 
 // Benchmark groups, each preparing its data and registering its benchmarks (main.cpp).
 void register_plant_benchmarks();

@@ -24,17 +24,6 @@ namespace {
 
 using control::Demand;
 
-struct ControlTrace {
-  plant::PlantParams params;
-  std::vector<plant::SensorFrame> frames;
-  std::vector<Demand> demands;
-};
-
-ControlTrace& trace() {
-  static ControlTrace t;
-  return t;
-}
-
 // Steps of +/-4 mm and +/-30 mm through four 100 Hz poles, 0.15 s apart.
 Demand demand_at(double t) {
   constexpr std::array<double, 5> kTargets = {0.050, 0.054, 0.050, 0.080, 0.050};
@@ -51,7 +40,8 @@ Demand demand_at(double t) {
           step * w * w * w * e * (x - x * x + x * x * x / 6.0)};
 }
 
-void record(ControlTrace& t) {
+ControlTrace record() {
+  ControlTrace t;
   t.params = plant::default_plant_params();
   t.params.sensors.noise_enabled = true;
   plant::SimulatedPlant plant(t.params, 0.050);
@@ -78,10 +68,11 @@ void record(ControlTrace& t) {
     if (regions[static_cast<std::size_t>(r)] == 0)
       throw std::runtime_error("SMC trace misses an inversion region");
   }
+  return t;
 }
 
 void run_updates(benchmark::State& state, bool time_each) {
-  const ControlTrace& t = trace();
+  const ControlTrace& t = control_trace();
   const control::NominalModel model(plant::default_plant_params());
   control::StateEstimator estimator(model, control::StateEstimator::Params{});
   control::SlidingModeController smc(model, control::SmcTuning{});
@@ -106,9 +97,13 @@ void run_updates(benchmark::State& state, bool time_each) {
 
 }  // namespace
 
+const ControlTrace& control_trace() {
+  static const ControlTrace trace = record();
+  return trace;
+}
+
 void register_control_benchmarks() {
-  record(trace());
-  const auto updates = static_cast<benchmark::IterationCount>(trace().frames.size());
+  const auto updates = static_cast<benchmark::IterationCount>(control_trace().frames.size());
   configure(benchmark::RegisterBenchmark("BM_SmcUpdate",
                                          [](benchmark::State& s) { run_updates(s, false); }),
             4 * updates, 10);

@@ -1,15 +1,14 @@
 // isa-bench, linear control and demand shaping group: one update of the linear controller
 // (state estimator + proportional plus acceleration law with dual gain compensation) replayed
-// on a recorded closed-loop trace, and one update of the constrained trajectory generator
-// (10 Zanasi-Morselli sub-steps with switch location, Table 6 limits, 200 Hz series filter)
-// over moves of 80, 30 and 1 mm and holds, with and without switch location.
+// on the same recorded closed-loop trace as the SMC's (control_trace()), and one update of the
+// constrained trajectory generator (10 Zanasi-Morselli sub-steps with switch location, Table 6
+// limits, 200 Hz series filter) over moves of 80, 30 and 1 mm and holds, with and without switch
+// location.
 //
-// Registered at static initialisation (no change to main.cpp): the trace is recorded on the
-// first run of a benchmark that needs it. The Latency variants time each update and report
+// Registered at static initialisation. The Latency variants time each update and report
 // its median, 99th percentile and maximum.
 #include <array>
 #include <cmath>
-#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -17,53 +16,9 @@
 #include "isa/control/linear_controller.hpp"
 #include "isa/control/state_estimator.hpp"
 #include "isa/control/trajectory_generator.hpp"
-#include "isa/plant/simulated_plant.hpp"
 
 namespace isa::bench {
 namespace {
-
-using control::Demand;
-
-struct LinearTrace {
-  plant::PlantParams params;
-  std::vector<plant::SensorFrame> frames;
-  std::vector<Demand> demands;
-};
-
-// Raw setpoint steps of +/-4 mm and +/-30 mm, 0.15 s apart.
-double setpoint_at(double t) {
-  constexpr std::array<double, 5> kTargets = {0.050, 0.054, 0.050, 0.080, 0.050};
-  const auto index = std::min<std::size_t>(static_cast<std::size_t>(t / 0.15), kTargets.size() - 1);
-  return kTargets[index];
-}
-
-const LinearTrace& linear_trace() {
-  static const LinearTrace trace = [] {
-    LinearTrace t;
-    t.params = plant::default_plant_params();
-    t.params.sensors.noise_enabled = true;
-    plant::SimulatedPlant plant(t.params, 0.050);
-    const control::NominalModel model(plant::default_plant_params());
-    control::StateEstimator estimator(model, control::StateEstimator::Params{});
-    control::LinearController linear(model, control::LinearTuning{});
-    const double dt = plant.control_period_s();
-    long dual_gain = 0;
-    for (long i = 0; i < std::lround(0.75 / dt); ++i) {
-      const Demand d{setpoint_at(static_cast<double>(i) * dt), 0.0, 0.0, 0.0};
-      t.frames.push_back(plant.sensor_frame());
-      t.demands.push_back(d);
-      const control::LinearOutput out =
-          linear.step(plant.sensor_frame(), estimator.step(plant.sensor_frame(), dt), d, dt);
-      dual_gain += out.dual_gain_region ? 1 : 0;
-      plant.apply_valve_command(out.spool_demand_m);
-      plant.advance();
-    }
-    std::printf("isa-bench: linear controller trace, %zu updates, %ld in the dual-gain region\n",
-                t.frames.size(), dual_gain);
-    return t;
-  }();
-  return trace;
-}
 
 // Times `update` once per iteration, or each update for the Latency variants.
 template <typename F>
@@ -73,7 +28,7 @@ void run(benchmark::State& state, bool time_each, F&& update) {
 }
 
 void linear_updates(benchmark::State& state, bool time_each) {
-  const LinearTrace& t = linear_trace();
+  const ControlTrace& t = control_trace();
   const control::NominalModel model(plant::default_plant_params());
   control::StateEstimator estimator(model, control::StateEstimator::Params{});
   control::LinearController linear(model, control::LinearTuning{});
@@ -115,7 +70,7 @@ void trajectory_updates(benchmark::State& state, bool time_each, int refinement)
 }
 
 const bool registered = [] {
-  const auto linear_iterations = static_cast<benchmark::IterationCount>(4 * 7500);
+  const auto linear_iterations = static_cast<benchmark::IterationCount>(4 * 7500);  // 4 passes
   configure(benchmark::RegisterBenchmark("BM_LinearUpdate",
                                          [](benchmark::State& s) { linear_updates(s, false); }),
             linear_iterations, 10);
