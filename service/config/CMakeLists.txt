@@ -1,6 +1,3 @@
-# The isa-service configuration file: types, strict YAML loading, the sample file.
-add_library(isa_service_config STATIC src/service_config.cpp)
-add_library(isa::service_config ALIAS isa_service_config)
-target_include_directories(isa_service_config PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(isa_service_config PUBLIC isa::control isa::plant)
+# The isa-service configuration file: types, strict YAML loading; the sample isa-service.yaml.
+isa_add_library(service_config SOURCES src/service_config.cpp LINK isa::control isa::plant)
+install(FILES isa-service.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/isa-service)
