@@ -24,6 +24,7 @@ set(ISA_INSTALL_DATADIR "${CMAKE_INSTALL_FULL_DATADIR}/isa-service")
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 
+add_subdirectory(idl)
 add_subdirectory(plant)
 add_subdirectory(service)
 add_subdirectory(tools)
