@@ -84,6 +84,43 @@ TEST(StepMetrics, NegativeStepAndUnsettledRecord) {
   EXPECT_NEAR(osc.final_peak_to_peak_m, 2e-3, 1e-5);
 }
 
+// The instability criterion's second part: a slow decay has no reversals, an oscillation has.
+TEST(Reversals, DecayVersusOscillation) {
+  std::vector<double> decay, oscillation, dither;
+  for (int i = 0; i < 1000; ++i) {
+    const double t = i * kDt;
+    decay.push_back(50e-6 * std::exp(-t / 0.05));
+    oscillation.push_back(3e-6 * std::sin(2.0 * kPi * 40.0 * t));
+    dither.push_back(0.4e-6 * std::sin(2.0 * kPi * 300.0 * t));
+  }
+  EXPECT_EQ(count_reversals(decay, kReversalHysteresis_m), 0);
+  EXPECT_GE(count_reversals(oscillation, kReversalHysteresis_m), 7);  // 4 cycles in 100 ms
+  EXPECT_EQ(count_reversals(dither, kReversalHysteresis_m), 0);  // 0.8 um p-p: below the hysteresis
+}
+
+// The whole criterion on three 300 ms records: a sustained limit cycle, a decaying ring and
+// a slow creep.
+TEST(InstabilityCriterion, SustainedVersusDecayingVersusCreep) {
+  const auto record = [](const std::function<double(double)>& y) {
+    std::vector<double> t, v;
+    for (int i = 0; i <= 3000; ++i) {
+      t.push_back(i * kDt);
+      v.push_back(0.048 + 0.004 * (t.back() >= 0.01) + y(t.back()));
+    }
+    return step_metrics(t, v, 0.01, 0.048, 0.004);
+  };
+  const StepMetrics cycle = record([](double t) { return 10e-6 * std::sin(2.0 * kPi * 60.0 * t); });
+  const StepMetrics ring = record([](double t) {
+    return 300e-6 * std::exp(-t / 0.06) * std::sin(2.0 * kPi * 30.0 * t);  // halves in 42 ms
+  });
+  const StepMetrics creep = record([](double t) { return -400e-6 * std::exp(-t / 0.2); });
+  EXPECT_TRUE(is_unstable(cycle));
+  EXPECT_FALSE(is_unstable(ring));
+  EXPECT_GT(ring.final_peak_to_peak_m, kSustainedOscillation_m);  // fails the p-p test alone
+  EXPECT_FALSE(is_unstable(creep));
+  EXPECT_GT(creep.final_peak_to_peak_m, kSustainedOscillation_m);
+}
+
 TEST(FitSinusoid, RecoversAmplitudeAndPhaseWithOffsetAndDrift) {
   std::vector<double> t, x;
   const double f = 37.0;

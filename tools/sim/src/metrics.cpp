@@ -15,6 +15,32 @@ double crossing(double t0, double f0, double t1, double f1, double level) {
   return t0 + (level - f0) * (t1 - t0) / (f1 - f0);
 }
 
+// Peak-to-peak of y over [t0, t1) after removing its least-squares straight line.
+double detrended_peak_to_peak(const std::vector<double>& t, const std::vector<double>& y, double t0,
+                              double t1) {
+  double n = 0, st = 0, sy = 0, stt = 0, sty = 0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (t[i] < t0 || t[i] >= t1) continue;
+    n += 1;
+    st += t[i];
+    sy += y[i];
+    stt += t[i] * t[i];
+    sty += t[i] * y[i];
+  }
+  if (n < 2) return 0.0;
+  const double det = n * stt - st * st;
+  const double slope = det != 0.0 ? (n * sty - st * sy) / det : 0.0;
+  const double offset = (sy - slope * st) / n;
+  double lo = INFINITY, hi = -INFINITY;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (t[i] < t0 || t[i] >= t1) continue;
+    const double r = y[i] - (offset + slope * t[i]);
+    lo = std::min(lo, r);
+    hi = std::max(hi, r);
+  }
+  return hi - lo;
+}
+
 }  // namespace
 
 StepMetrics step_metrics(const std::vector<double>& t, const std::vector<double>& y,
@@ -57,13 +83,51 @@ StepMetrics step_metrics(const std::vector<double>& t, const std::vector<double>
   }
   const double window_start = t.back() - tail_s;
   double lo = INFINITY, hi = -INFINITY;
+  std::vector<double> tail;
   for (std::size_t i = 0; i < t.size(); ++i) {
     if (t[i] < window_start) continue;
     lo = std::min(lo, y[i]);
     hi = std::max(hi, y[i]);
+    tail.push_back(y[i]);
   }
   m.final_peak_to_peak_m = hi - lo;
+  m.final_reversals = count_reversals(tail, kReversalHysteresis_m);
+  m.final_detrended_peak_to_peak_m = detrended_peak_to_peak(t, y, window_start, t.back() + 1.0);
+  m.previous_detrended_peak_to_peak_m =
+      detrended_peak_to_peak(t, y, window_start - tail_s, window_start);
   return m;
+}
+
+bool is_unstable(const StepMetrics& m) {
+  return m.final_peak_to_peak_m > kSustainedOscillation_m && m.final_reversals >= kMinReversals &&
+         m.final_detrended_peak_to_peak_m > kDecayRatio * m.previous_detrended_peak_to_peak_m;
+}
+
+int count_reversals(const std::vector<double>& x, double hysteresis) {
+  if (x.empty()) return 0;
+  int reversals = 0;
+  int direction = 0;  // +1 rising, -1 falling, 0 not yet known
+  double extreme = x.front();
+  double low = x.front(), high = x.front();
+  for (double v : x) {
+    if (direction == 0) {
+      low = std::min(low, v);
+      high = std::max(high, v);
+      if (high - low > hysteresis) {
+        direction = v >= high ? 1 : -1;
+        extreme = v;
+      }
+      continue;
+    }
+    if ((direction > 0 && v > extreme) || (direction < 0 && v < extreme)) {
+      extreme = v;
+    } else if (std::abs(v - extreme) > hysteresis) {
+      ++reversals;
+      direction = -direction;
+      extreme = v;
+    }
+  }
+  return reversals;
 }
 
 Sinusoid fit_sinusoid(const std::vector<double>& t, const std::vector<double>& x,

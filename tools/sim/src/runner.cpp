@@ -303,9 +303,9 @@ RunResult run_scenario(const Scenario& scenario, bool keep_trace) {
     }
     sum.final_peak_to_peak_m = hi - lo;
   }
-  sum.unstable = diverged || !std::isfinite(sum.final_peak_to_peak_m) ||
-                 ((d.kind == DemandKind::kStep || d.kind == DemandKind::kRamp) &&
-                  sum.final_peak_to_peak_m > kSustainedOscillation_m);
+  // The study's instability criterion (metrics.hpp): oscillating, not merely decaying.
+  sum.unstable =
+      diverged || !std::isfinite(sum.final_peak_to_peak_m) || (sum.step && is_unstable(*sum.step));
 
   const auto fit = [&](double f, double from, double to) {
     const Sinusoid y = fit_sinusoid(t_log, y_log, f, from, to);
@@ -367,8 +367,12 @@ std::string format_summary(const RunSummary& s) {
       << s.peak_demand_acceleration_m_s2 << "), peak rod force " << s.peak_force_N << " N\n";
   out << "  rms tracking error " << s.rms_tracking_error_m * 1e6 << " um, spool saturated "
       << s.spool_saturated_fraction * 100.0 << " % of periods\n";
-  out << "  peak-to-peak over the last 100 ms " << s.final_peak_to_peak_m * 1e6
-      << " um: " << (s.unstable ? "UNSTABLE (sustained or growing oscillation > 5 um)" : "stable")
+  out << (s.step ? "  peak-to-peak over the last 100 ms "
+                 : "  tracking-error peak-to-peak over the last 100 ms ")
+      << s.final_peak_to_peak_m * 1e6 << " um";
+  if (s.step) out << ", " << s.step->final_reversals << " reversals";
+  out << ": "
+      << (s.unstable ? "UNSTABLE (a sustained or growing oscillation, see metrics.hpp)" : "stable")
       << "\n";
   for (const auto& p : s.frequency_response) {
     out << "  " << p.frequency_hz << " Hz: gain " << p.gain_dB() << " dB, phase "

@@ -148,6 +148,7 @@ void PlantOverrides::describe(FieldVisitor& v) {
   v.number("mass_kg", mass_kg, {0.0, 1e4});
   v.number("bulk_modulus_Pa", bulk_modulus_Pa, {0.0, 1e11});
   v.number("compliance_stiffness_N_m", compliance_stiffness_N_m, {0.0, 1e11});
+  v.number("compliance_damping_N_s_m", compliance_damping_N_s_m, {0.0, 1e9});
 }
 
 void NominalOverrides::describe(FieldVisitor& v) {
@@ -321,6 +322,9 @@ plant::PlantParams plant_params(const Scenario& s) {
   if (s.plant.compliance_stiffness_N_m > 0.0) {
     p.load.compliance.enabled = true;
     p.load.compliance.stiffness_N_m = s.plant.compliance_stiffness_N_m;
+  }
+  if (s.plant.compliance_damping_N_s_m > 0.0) {
+    p.load.compliance.damping_N_s_m = s.plant.compliance_damping_N_s_m;
   }
   if (s.sensors == SensorChoice::kIdeal) {
     p.sensors.ideal = true;

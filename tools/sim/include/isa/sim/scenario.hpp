@@ -37,6 +37,7 @@ struct PlantOverrides {
   double mass_kg = 0.0;
   double bulk_modulus_Pa = 0.0;
   double compliance_stiffness_N_m = 0.0;  // > 0 enables the series compliance (Sec. 6)
+  double compliance_damping_N_s_m = 0.0;  // > 0 replaces the file's compliance damping
   void describe(config::FieldVisitor& v);
 };
 
