@@ -725,7 +725,7 @@ int run_study(const StudyOptions& o) {
          "growing or sustained oscillation, not merely a slow decay. Used by every bisection. "
          "|\n"
       << "| runs | " << total_runs << " closed-loop runs on " << default_worker_count()
-      << " workers; simulation " << fmt(wall_total, 3) << " s wall time (plots not included) |\n\n";
+      << " workers; simulation " << fmt(wall_total, 3) << " s wall time for the whole command (simulations, plots, report) |\n\n";
 
     r << "## Table 3: nominal plant (77 kg), linear vs SMC\n\n"
       << "Ours: ideal sensors / Table 4 sensors. Step: 4 mm from 48 mm, through four poles at 100 "
