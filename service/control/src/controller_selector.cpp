@@ -9,7 +9,9 @@ void ControllerSelector::Params::describe(config::FieldVisitor& v) {
   v.number("transfer_time_constant_s", transfer_time_constant_s, {1e-4, 10.0});
 }
 
-void ControllerSelector::Params::validate() const { config::validate_fields(*this, "controller selector"); }
+void ControllerSelector::Params::validate() const {
+  config::validate_fields(*this, "controller selector");
+}
 
 namespace {
 const ControllerSelector::Params& validated(const ControllerSelector::Params& params) {

@@ -46,7 +46,9 @@ void LinearTuning::describe(config::FieldVisitor& v) {
   v.flag("dual_gain_compensation", dual_gain_compensation);
 }
 
-void LinearTuning::validate() const { config::validate_fields(*this, "linear tuning"); }
+void LinearTuning::validate() const {
+  config::validate_fields(*this, "linear tuning");
+}
 
 double LinearDesign::gain_margin_dB() const {
   return 20.0 * std::log10(gain_margin);

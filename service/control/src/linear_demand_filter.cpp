@@ -9,7 +9,9 @@ void LinearDemandFilter::Params::describe(config::FieldVisitor& v) {
   v.number("pole_frequency_hz", pole_frequency_hz, {0.01, 5000.0});
 }
 
-void LinearDemandFilter::Params::validate() const { config::validate_fields(*this, "linear demand filter"); }
+void LinearDemandFilter::Params::validate() const {
+  config::validate_fields(*this, "linear demand filter");
+}
 
 namespace {
 const LinearDemandFilter::Params& validated(const LinearDemandFilter::Params& params) {

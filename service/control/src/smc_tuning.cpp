@@ -9,6 +9,8 @@ void SmcTuning::describe(config::FieldVisitor& v) {
   v.number("g_factor", g_factor, {0.0, 10.0});
 }
 
-void SmcTuning::validate() const { config::validate_fields(*this, "smc tuning"); }
+void SmcTuning::validate() const {
+  config::validate_fields(*this, "smc tuning");
+}
 
 }  // namespace isa::control
