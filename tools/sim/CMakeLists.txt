@@ -18,4 +18,4 @@ target_compile_definitions(isa_sim PRIVATE
 add_executable(isa-sim main.cpp)
 target_link_libraries(isa-sim PRIVATE isa::sim CLI11::CLI11)
 install(TARGETS isa-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(PROGRAMS plot_study.py DESTINATION ${ISA_INSTALL_DATADIR})
+install(PROGRAMS plot_study.py DESTINATION ${CMAKE_INSTALL_DATADIR}/isa-service)

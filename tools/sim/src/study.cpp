@@ -637,10 +637,17 @@ int run_study(const StudyOptions& o) {
   if (o.plots) {
     std::string script = o.plot_script;
     if (script.empty()) {
-      for (const char* candidate :
-           {ISA_SIM_SOURCE_DIR "/plot_study.py", ISA_SIM_INSTALL_DATADIR "/plot_study.py"}) {
-        if (fs::exists(candidate)) {
-          script = candidate;
+      // The source tree, then beside the installed program (prefix/share/isa-service), then
+      // the configured install prefix.
+      std::error_code ec;
+      const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+      const std::vector<fs::path> candidates{
+          fs::path(ISA_SIM_SOURCE_DIR) / "plot_study.py",
+          ec ? fs::path() : exe.parent_path().parent_path() / "share/isa-service/plot_study.py",
+          fs::path(ISA_SIM_INSTALL_DATADIR) / "plot_study.py"};
+      for (const fs::path& candidate : candidates) {
+        if (!candidate.empty() && fs::exists(candidate)) {
+          script = candidate.string();
           break;
         }
       }
@@ -725,7 +732,8 @@ int run_study(const StudyOptions& o) {
          "growing or sustained oscillation, not merely a slow decay. Used by every bisection. "
          "|\n"
       << "| runs | " << total_runs << " closed-loop runs on " << default_worker_count()
-      << " workers; simulation " << fmt(wall_total, 3) << " s wall time for the whole command (simulations, plots, report) |\n\n";
+      << " workers; " << fmt(wall_total, 3)
+      << " s wall time for the whole command (simulations, plots, report) |\n\n";
 
     r << "## Table 3: nominal plant (77 kg), linear vs SMC\n\n"
       << "Ours: ideal sensors / Table 4 sensors. Step: 4 mm from 48 mm, through four poles at 100 "
