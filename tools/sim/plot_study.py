@@ -135,20 +135,28 @@ def metric_vs(out, csv_name, png, title, xlabel, logx=False, prefixes=("",)):
     for (label, parameter), g in groups.items():
         if not any(label.startswith(p) for p in prefixes):
             continue
-        s = series.setdefault(label, {"x": [], "settle": [], "over": [], "p2p": []})
+        s = series.setdefault(label, {"x": [], "settle": [], "over": [], "p2p": [], "bad": []})
         s["x"].append(parameter)
+        s["bad"].append(g["unstable"][0] > 0.5)
         s["settle"].append(g["settling_ms"][0])
         s["over"].append(g["overshoot_pct"][0])
         s["p2p"].append(g["final_p2p_um"][0])
     fig, axes = plt.subplots(3, 1, figsize=(7.5, 7), sharex=True)
+    first_bad = True
     for label, s in series.items():
         for a, k in zip(axes, ("settle", "over", "p2p")):
             (a.semilogx if logx else a.plot)(s["x"], s[k], marker="o", ms=3, label=label)
+        bad_x = [x for x, b in zip(s["x"], s["bad"]) if b]
+        bad_y = [y for y, b in zip(s["p2p"], s["bad"]) if b]
+        if bad_x:
+            axes[2].plot(bad_x, bad_y, "rx", ms=8, mew=1.5,
+                         label="unstable (criterion)" if first_bad else None)
+            first_bad = False
     axes[0].set_ylabel("2% settling [ms]")
     axes[1].set_ylabel("overshoot [%]")
     axes[2].set_ylabel("p-p, last 100 ms [um]")
     axes[2].set_yscale("log")
-    axes[2].axhline(5.0, color="r", lw=0.8, ls=":", label="5 um: unstable above")
+    axes[2].axhline(5.0, color="r", lw=0.8, ls=":", label="5 um (criterion part 1)")
     axes[2].set_xlabel(xlabel)
     axes[0].set_title(title)
     for a in axes:
