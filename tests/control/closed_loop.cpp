@@ -8,17 +8,6 @@
 
 namespace isa::control::testing {
 
-Demand four_pole_step(double t, double start_m, double amplitude_m, double pole_hz) {
-  if (t <= 0.0) return {start_m, 0.0, 0.0, 0.0};
-  const double w = 2.0 * std::numbers::pi * pole_hz;
-  const double x = w * t;
-  const double decay = std::exp(-x);
-  return {start_m + amplitude_m * (1.0 - decay * (1.0 + x + x * x / 2.0 + x * x * x / 6.0)),
-          amplitude_m * w * decay * x * x * x / 6.0,
-          amplitude_m * w * w * decay * (x * x / 2.0 - x * x * x / 6.0),
-          amplitude_m * w * w * w * decay * (x - x * x + x * x * x / 6.0)};
-}
-
 LoopTrace run_smc_loop(const LoopConfig& config) {
   plant::SimulatedPlant plant(config.plant, config.start_position_m);
   const NominalModel model(config.nominal);
@@ -45,25 +34,7 @@ LoopTrace run_smc_loop(const LoopConfig& config) {
 }
 
 StepMetrics step_metrics(const LoopTrace& trace, double start_m, double amplitude_m) {
-  const auto& t = trace.time_s;
-  const auto& y = trace.position_m;
-  const auto fraction = [&](std::size_t i) { return (y[i] - start_m) / amplitude_m; };
-  double t10 = NAN, t90 = NAN, settle = 0.0, peak = 0.0;
-  for (std::size_t i = 0; i < y.size(); ++i) {
-    const double f = fraction(i);
-    if (std::isnan(t10) && f >= 0.1) t10 = t[i];
-    if (std::isnan(t90) && f >= 0.9) t90 = t[i];
-    if (std::abs(f - 1.0) > 0.02) settle = t[i];
-    peak = std::max(peak, f);
-  }
-  const double window_start = t.back() - 0.1;
-  double lo = 1e300, hi = -1e300;
-  for (std::size_t i = 0; i < y.size(); ++i) {
-    if (t[i] < window_start) continue;
-    lo = std::min(lo, y[i]);
-    hi = std::max(hi, y[i]);
-  }
-  return {t90 - t10, settle, std::max(0.0, (peak - 1.0) * 100.0), hi - lo};
+  return sim::step_metrics(trace.time_s, trace.position_m, 0.0, start_m, amplitude_m);
 }
 
 }  // namespace isa::control::testing

@@ -6,15 +6,18 @@
 #include <vector>
 
 #include "isa/control/demand.hpp"
+#include "isa/control/linear_demand_filter.hpp"
 #include "isa/control/sliding_mode_controller.hpp"
 #include "isa/control/state_estimator.hpp"
 #include "isa/plant/parameters.hpp"
+#include "isa/sim/metrics.hpp"
 
 namespace isa::control::testing {
 
-// y_d through four poles at `pole_hz` from 0 to `amplitude_m` (analytic, with derivatives):
-// y = A (1 - e^{-x} (1 + x + x^2/2 + x^3/6)), x = w t.
-Demand four_pole_step(double t, double start_m, double amplitude_m, double pole_hz);
+// y_d through four poles at `pole_hz`, with analytic derivatives.
+inline Demand four_pole_step(double t, double start_m, double amplitude_m, double pole_hz) {
+  return four_pole_step_response(t, start_m, amplitude_m, pole_hz);
+}
 
 struct LoopTrace {
   std::vector<double> time_s;
@@ -37,12 +40,9 @@ struct LoopConfig {
 
 LoopTrace run_smc_loop(const LoopConfig& config);
 
-struct StepMetrics {
-  double rise_time_s;      // 10% -> 90% of the step
-  double settling_time_s;  // last entry into the +/-2% band
-  double overshoot_pct;
-  double final_peak_to_peak_m;  // over the last 100 ms: a limit cycle hides inside the 2% band
-};
+// The study's step metrics and instability criterion (tools/sim), on a loop trace whose
+// step starts at t = 0.
+using sim::StepMetrics;
 StepMetrics step_metrics(const LoopTrace& trace, double start_m, double amplitude_m);
 
 }  // namespace isa::control::testing

@@ -17,16 +17,13 @@ using testing::step_metrics;
 constexpr double kStart = 0.048;
 constexpr double kStep = 0.004;
 constexpr double kStepTime = 0.01;
-// "Unstable" (one criterion for the project): a sustained or growing oscillation, i.e. more
-// than 5 um peak-to-peak over the last 100 ms of a 300 ms run after a 4 mm step.
-constexpr double kSustainedOscillation_m = 5e-6;
 
 testing::StepMetrics step_at(double lambda_hz) {
   LoopConfig config;
   config.plant.sensors.noise_enabled = true;
   config.tuning.lambda_rad_s = 2.0 * std::numbers::pi * lambda_hz;
   config.start_position_m = kStart;
-  config.duration_s = 0.3;
+  config.duration_s = sim::kStabilityRunDuration_s;
   config.demand = [](double t) { return four_pole_step(t - kStepTime, kStart, kStep, 100.0); };
   testing::StepMetrics m = step_metrics(run_smc_loop(config), kStart, kStep);
   m.settling_time_s -= kStepTime;
@@ -41,7 +38,7 @@ TEST(SlidingModeClosedLoop, ShapedStepSettlesFastWithoutOvershootOrLimitCycle) {
   const testing::StepMetrics m = step_at(45.0);
   EXPECT_LE(m.settling_time_s, 0.045);
   EXPECT_LE(m.overshoot_pct, 3.0);
-  EXPECT_LT(m.final_peak_to_peak_m, kSustainedOscillation_m);
+  EXPECT_LT(m.final_peak_to_peak_m, sim::kSustainedOscillation_m);
 }
 
 TEST(SlidingModeClosedLoop, SettlingShrinksAsLambdaRisesTo45Hz) {
@@ -53,12 +50,14 @@ TEST(SlidingModeClosedLoop, SettlingShrinksAsLambdaRisesTo45Hz) {
 }
 
 TEST(SlidingModeClosedLoop, StableAt45HzAndLimitedByTheValveAbove50Hz) {
-  EXPECT_LT(step_at(45.0).final_peak_to_peak_m, kSustainedOscillation_m);
+  // The project's one instability criterion (isa::sim::is_unstable: a sustained or growing
+  // oscillation, not a decay).
+  EXPECT_FALSE(sim::is_unstable(step_at(45.0)));
   // The first unstable lambda on a 5 Hz grid above 50 Hz (the valve, 200 Hz with its delay,
   // limits it; paper: between 50 and 55 Hz).
   double first_unstable_hz = 0.0;
   for (double hz = 55.0; hz <= 100.0 && first_unstable_hz == 0.0; hz += 5.0) {
-    if (step_at(hz).final_peak_to_peak_m > kSustainedOscillation_m) first_unstable_hz = hz;
+    if (sim::is_unstable(step_at(hz))) first_unstable_hz = hz;
   }
   EXPECT_GT(first_unstable_hz, 50.0);
   EXPECT_LE(first_unstable_hz, 70.0);

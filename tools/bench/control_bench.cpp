@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "bench_support.hpp"
+#include "isa/control/linear_demand_filter.hpp"
 #include "isa/control/sliding_mode_controller.hpp"
 #include "isa/control/state_estimator.hpp"
 #include "isa/plant/simulated_plant.hpp"
@@ -31,13 +32,8 @@ Demand demand_at(double t) {
   const auto index =
       std::min<std::size_t>(static_cast<std::size_t>(t / kHold_s), kTargets.size() - 1);
   const double from = index == 0 ? kTargets[0] : kTargets[index - 1];
-  const double step = kTargets[index] - from;
-  const double w = 2.0 * std::numbers::pi * 100.0;
-  const double x = w * (t - static_cast<double>(index) * kHold_s);
-  const double e = std::exp(-x);
-  return {from + step * (1.0 - e * (1.0 + x + x * x / 2.0 + x * x * x / 6.0)),
-          step * w * e * x * x * x / 6.0, step * w * w * e * (x * x / 2.0 - x * x * x / 6.0),
-          step * w * w * w * e * (x - x * x + x * x * x / 6.0)};
+  return control::four_pole_step_response(t - static_cast<double>(index) * kHold_s, from,
+                                          kTargets[index] - from, 100.0);
 }
 
 ControlTrace record() {

@@ -68,4 +68,15 @@ void LinearDemandFilter::reset(const Demand& s) {
   update_output();
 }
 
+Demand four_pole_step_response(double t, double start_m, double amplitude_m, double pole_hz) {
+  if (t <= 0.0) return {start_m, 0.0, 0.0, 0.0};
+  const double w = 2.0 * std::numbers::pi * pole_hz;
+  const double x = w * t;
+  const double decay = std::exp(-x);
+  return {start_m + amplitude_m * (1.0 - decay * (1.0 + x + x * x / 2.0 + x * x * x / 6.0)),
+          amplitude_m * w * decay * x * x * x / 6.0,
+          amplitude_m * w * w * decay * (x * x / 2.0 - x * x * x / 6.0),
+          amplitude_m * w * w * w * decay * (x - x * x + x * x * x / 6.0)};
+}
+
 }  // namespace isa::control

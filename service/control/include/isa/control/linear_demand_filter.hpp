@@ -61,4 +61,9 @@ class LinearDemandFilter {
   Demand output_;
 };
 
+// The four-pole filter's exact response to a step of `amplitude_m` from `start_m` at t = 0
+// (position through jerk): y = A (1 - e^{-x} (1 + x + x^2/2 + x^3/6)), x = w t. A demand with
+// analytic derivatives, for tests, benchmarks and offline studies. Not the RT filter.
+Demand four_pole_step_response(double t_s, double start_m, double amplitude_m, double pole_hz);
+
 }  // namespace isa::control
