@@ -9,7 +9,7 @@
 // piston/fluid and end-stop modes of the compliance scenario's 0.3 kg piston) sits inside
 // RK4's stability region (-2.78 real, +/-2.83 imaginary); no count from 1 to 10 went unstable.
 // An implicit method would pay a Jacobian and Newton iterations for accuracy we already have:
-// CVODE at matching accuracy is ~18x slower. What limited a plain RK4 was not its order but
+// CVODE at matching accuracy is ~20-30x slower. What limited a plain RK4 was not its order but
 // the model's switches (spool rate limit, cavitation floor, end-stop contact): hence the
 // exact spool, the smooth gas-release model and the ramped contact damping. Heun/RK2 would
 // need more steps: its stability region misses the imaginary axis, where the lightly damped
