@@ -1,0 +1,65 @@
+#include "isa/rt/latency_histogram.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <random>
+#include <vector>
+
+namespace isa::rt {
+namespace {
+
+TEST(LatencyHistogram, EmptyGivesZero) {
+  const LatencyHistogram h(1000);
+  EXPECT_EQ(h.count(), 0u);
+  EXPECT_EQ(h.percentile(0.5), 0);
+}
+
+TEST(LatencyHistogram, UniformDataPercentilesWithinOneBin) {
+  LatencyHistogram h(1000);
+  for (std::int64_t v = 0; v < 200'000; v += 100) h.add(v);  // 2000 samples, 0..199.9 us
+  EXPECT_EQ(h.count(), 2000u);
+  // Rank 1000 is 99.9 us, in bin 99: reported as its upper edge, 100 us.
+  EXPECT_EQ(h.percentile(0.5), 100'000);
+  EXPECT_EQ(h.percentile(0.99), 198'000);   // rank 1980: 197.9 us
+  EXPECT_EQ(h.percentile(0.999), 199'900);  // rank 1998: 199.7 us; clipped to the max
+  EXPECT_EQ(h.max_ns(), 199'900);
+}
+
+TEST(LatencyHistogram, OverflowBinIsBoundedByTheMaximum) {
+  LatencyHistogram h(1000);  // range 256 us
+  for (int i = 0; i < 990; ++i) h.add(10'000);
+  for (int i = 0; i < 10; ++i) h.add(3'000'000);  // late wake-ups of several periods
+  h.add(-500);                                    // early: bin 0
+  EXPECT_EQ(h.bin(0), 1u);
+  EXPECT_EQ(h.bin(LatencyHistogram::kBinCount - 1), 10u);
+  EXPECT_EQ(h.percentile(0.5), 11'000);
+  EXPECT_EQ(h.percentile(0.999), 3'000'000);
+  EXPECT_EQ(h.percentile(1.0), 3'000'000);
+}
+
+// Seeded random data: the reported percentile is never below the exact one and at most one
+// bin width above it.
+TEST(LatencyHistogram, RandomDataWithinOneBinOfExact) {
+  std::mt19937_64 rng(42);
+  std::lognormal_distribution<double> dist(std::log(20'000.0), 0.5);
+  LatencyHistogram h(500);
+  std::vector<std::int64_t> values;
+  for (int i = 0; i < 20'000; ++i) {
+    const auto v = std::min<std::int64_t>(static_cast<std::int64_t>(dist(rng)), 120'000);
+    values.push_back(v);
+    h.add(v);
+  }
+  std::sort(values.begin(), values.end());
+  for (double q : {0.5, 0.9, 0.99, 0.999}) {
+    const auto rank = static_cast<std::size_t>(std::ceil(q * static_cast<double>(values.size())));
+    const std::int64_t exact = values[rank - 1];
+    EXPECT_GE(h.percentile(q), exact) << "q " << q;
+    EXPECT_LE(h.percentile(q), exact + h.bin_width_ns()) << "q " << q;
+  }
+}
+
+}  // namespace
+}  // namespace isa::rt
