@@ -16,6 +16,7 @@ target_link_libraries(isa_reference_solver_tests PRIVATE isa_cvode_reference GTe
 gtest_discover_tests(isa_reference_solver_tests DISCOVERY_TIMEOUT 30)
 add_subdirectory(control)
 add_subdirectory(service)
+add_subdirectory(service_process)
 add_subdirectory(rt)
 # The DDS interface's tests, once the top-level CMakeLists.txt adds idl/.
 if(TARGET isa_idl)

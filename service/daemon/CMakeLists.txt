@@ -1,0 +1,18 @@
+# isa-service: the daemon. One RT thread steps every hosted actuator (plant backend,
+# estimator, demand shaper, SMC); non-RT threads own DDS (commands in, telemetry and status out).
+find_package(CLI11 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(Threads REQUIRED)
+
+add_library(isa_daemon STATIC src/actuator.cpp src/service.cpp)
+target_include_directories(isa_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(isa_daemon PUBLIC isa::service_config isa::state_machine isa::control
+                      isa::plant isa::rt isa::idl spdlog::spdlog Threads::Threads)
+
+add_executable(isa-service src/main.cpp)
+target_link_libraries(isa-service PRIVATE isa_daemon CLI11::CLI11)
+target_compile_definitions(isa-service PRIVATE
+  ISA_VERSION="${PROJECT_VERSION}"
+  ISA_INSTALL_DATADIR="${ISA_INSTALL_DATADIR}"
+  ISA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+install(TARGETS isa-service RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,122 @@
+#include "actuator.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "isa/plant/parameters.hpp"
+
+namespace isa::daemon {
+
+namespace {
+
+control::StateEstimator::Params estimator_params(double period_s) {
+  control::StateEstimator::Params params;
+  params.period_s = period_s;
+  return params;
+}
+
+// STOPPING counts as at rest once the demand has settled on its target.
+constexpr double kRestVelocity_m_s = 1e-4;
+constexpr double kRestAcceleration_m_s2 = 1e-2;
+constexpr double kRestPosition_m = 1e-5;
+
+}  // namespace
+
+Actuator::Actuator(const service::ActuatorConfig& config, const service::RtOptions& rt)
+    : config_(config),
+      period_s_(rt.period_s),
+      plant_(config.plant),
+      model_(plant::default_plant_params()),
+      estimator_(model_, estimator_params(rt.period_s)),
+      smc_(model_, config.tuning.smc),
+      shaper_(model_, control::DemandShaper::Params{}, config.tuning.demand_source) {
+  shaper_.reset(plant_.sensor_frame().piston_position_m);
+}
+
+double Actuator::clamp_to_soft_limits(double position_m) const {
+  return std::clamp(position_m, config_.soft_limits.min_position_m,
+                    config_.soft_limits.max_position_m);
+}
+
+void Actuator::enter(const ModeCommand& mode, const control::StateEstimate& estimate) {
+  const bool was_closed = service::loop_closed(mode_.state);
+  switch (mode.state) {
+    case service::State::kHold:
+      if (was_closed) {
+        // From STOPPING (or ACTIVE): hold where the demand is, without a bump.
+        hold_position_m_ = clamp_to_soft_limits(shaper_.output().position_m);
+      } else {
+        hold_position_m_ = clamp_to_soft_limits(estimate.position_m);
+        shaper_.reset(estimate.position_m);
+        smc_.reset(shaper_.output());
+      }
+      break;
+    case service::State::kStopping: {
+      const control::Demand& d = shaper_.output();
+      const double decel = std::max(mode.stop_deceleration_m_s2, 1e-3);
+      stop_target_m_ = clamp_to_soft_limits(
+          d.position_m + d.velocity_m_s * std::abs(d.velocity_m_s) / (2 * decel));
+      break;
+    }
+    default:
+      break;
+  }
+  mode_ = mode;
+}
+
+void Actuator::step(const rt::CycleInfo& info, TelemetrySample* telemetry) {
+  const plant::SensorFrame frame = plant_.sensor_frame();  // a copy: advance() overwrites it
+  const double dt = static_cast<double>(info.periods) * period_s_;
+  const control::StateEstimate estimate = estimator_.step(frame, dt);
+
+  ModeCommand mode;
+  if (mode_in.read_new(mode) && mode.epoch != mode_.epoch) enter(mode, estimate);
+  SetpointCommand setpoint;
+  if (setpoint_in.read_new(setpoint)) setpoint_ = setpoint;
+
+  control::SmcOutput smc{};
+  bool at_rest = false;
+  std::uint32_t limit_flags = 0;
+  if (service::loop_closed(mode_.state)) {
+    double target = hold_position_m_;
+    if (mode_.state == service::State::kActive && setpoint_.valid &&
+        setpoint_.epoch == mode_.epoch) {
+      target = setpoint_.position_m;
+    } else if (mode_.state == service::State::kStopping) {
+      target = stop_target_m_;
+    }
+    const double clamped = clamp_to_soft_limits(target);
+    if (clamped != target) limit_flags |= 0x2u;  // LIMIT_SOFT_STROKE
+    const control::Demand& demand = shaper_.step(clamped, frame, dt);
+    smc = smc_.step(frame, estimate, demand, dt);
+    spool_command_m_ = smc.spool_demand_m;
+    if (smc.spool_saturated) limit_flags |= 0x1u;  // LIMIT_SPOOL_SATURATED
+    at_rest = std::abs(demand.velocity_m_s) < kRestVelocity_m_s &&
+              std::abs(demand.acceleration_m_s2) < kRestAcceleration_m_s2 &&
+              std::abs(demand.position_m - clamped) < kRestPosition_m;
+  } else {
+    // INIT, DISABLED, FAULT: valve at null; the demand follows the piston so that HOLD
+    // starts where it stands.
+    shaper_.reset(estimate.position_m);
+    spool_command_m_ = 0.0;
+  }
+
+  plant_.apply_valve_command(spool_command_m_);
+  for (std::uint32_t i = 0; i < info.periods; ++i) plant_.advance();
+
+  if (telemetry != nullptr) {
+    telemetry->sequence_number = ++telemetry_sequence_;
+    telemetry->sample_time_ns = info.scheduled_ns;
+    telemetry->frame = frame;
+    telemetry->estimate = estimate;
+    telemetry->mass_ratio = estimator_.output().mass_ratio;
+    telemetry->demand = shaper_.output();
+    telemetry->smc = smc;
+    telemetry->spool_command_m = spool_command_m_;
+    telemetry->state = mode_.state;
+    telemetry->limit_flags = limit_flags;
+    feedback_out.write(RtFeedback{mode_.epoch, at_rest, estimate.position_m});
+  }
+}
+
+}  // namespace isa::daemon

@@ -1,0 +1,103 @@
+// One hosted actuator on the RT side: its backend (the simulated plant), the controllers' own
+// nominal model, the state estimator, the demand shaper and the sliding mode controller, and
+// the mailboxes through which the non-RT side drives it.
+//
+// Who decides what: the state machine lives on the non-RT (DDS) side, which validates every
+// command and publishes the result; the RT side follows the state it is handed (ModeCommand,
+// with an epoch that changes on every transition so a re-entered HOLD latches afresh) and
+// reports back (RtFeedback) what the non-RT side needs to finish a STOPPING.
+//
+// RT-safety: step() and the mailboxes are RT-safe (no allocation, no locks, no syscalls);
+// the constructor is not (it throws config::ConfigError on bad parameters).
+#pragma once
+
+#include <cstdint>
+
+#include "isa/control/demand.hpp"
+#include "isa/control/demand_shaper.hpp"
+#include "isa/control/nominal_model.hpp"
+#include "isa/control/sliding_mode_controller.hpp"
+#include "isa/control/state_estimator.hpp"
+#include "isa/plant/sensor_frame.hpp"
+#include "isa/plant/simulated_plant.hpp"
+#include "isa/rt/latest_value.hpp"
+#include "isa/rt/periodic_loop.hpp"
+#include "isa/service/service_config.hpp"
+#include "isa/service/state_machine.hpp"
+
+namespace isa::daemon {
+
+// Non-RT -> RT: the state to run in.
+struct ModeCommand {
+  service::State state = service::State::kInit;
+  std::uint64_t epoch = 0;              // +1 per transition
+  double stop_deceleration_m_s2 = 2.0;  // STOPPING: how hard to brake
+};
+
+// Non-RT -> RT: the newest validated setpoint, valid only in the ACTIVE epoch it was sent in.
+struct SetpointCommand {
+  double position_m = 0.0;
+  std::uint64_t epoch = 0;
+  bool valid = false;
+};
+
+// RT -> non-RT, at the telemetry rate.
+struct RtFeedback {
+  std::uint64_t epoch = 0;  // the mode epoch the RT side runs
+  bool at_rest = false;     // STOPPING: the demand has come to rest at its stop target
+  double position_m = 0.0;  // estimated piston position
+};
+
+// RT -> non-RT through the telemetry ring: a plain struct (not the DDS type).
+struct TelemetrySample {
+  std::uint32_t actuator_index = 0;
+  std::uint64_t sequence_number = 0;
+  std::int64_t sample_time_ns = 0;
+  plant::SensorFrame frame;
+  control::StateEstimate estimate;
+  double mass_ratio = 1.0;
+  control::Demand demand;
+  control::SmcOutput smc;
+  double spool_command_m = 0.0;
+  service::State state = service::State::kInit;
+  std::uint32_t limit_flags = 0;
+};
+
+class Actuator {
+ public:
+  Actuator(const service::ActuatorConfig& config, const service::RtOptions& rt);
+  Actuator(const Actuator&) = delete;
+  Actuator& operator=(const Actuator&) = delete;
+
+  // RT-safe. One loop call: frame -> estimate -> demand -> valve -> plant (info.periods
+  // periods). Fills `telemetry` when it is not null.
+  void step(const rt::CycleInfo& info, TelemetrySample* telemetry);
+  // Not concurrent with step() (after the loop stopped): valve to null.
+  void apply_valve_null() { plant_.apply_valve_command(0.0); }
+
+  const service::ActuatorConfig& config() const { return config_; }
+
+  rt::LatestValue<ModeCommand> mode_in;
+  rt::LatestValue<SetpointCommand> setpoint_in;
+  rt::LatestValue<RtFeedback> feedback_out;
+
+ private:
+  void enter(const ModeCommand& mode, const control::StateEstimate& estimate);
+  double clamp_to_soft_limits(double position_m) const;
+
+  const service::ActuatorConfig& config_;
+  double period_s_;
+  plant::SimulatedPlant plant_;
+  control::NominalModel model_;
+  control::StateEstimator estimator_;
+  control::SlidingModeController smc_;
+  control::DemandShaper shaper_;
+  ModeCommand mode_{};
+  SetpointCommand setpoint_{};
+  double hold_position_m_ = 0.0;
+  double stop_target_m_ = 0.0;
+  double spool_command_m_ = 0.0;
+  std::uint64_t telemetry_sequence_ = 0;
+};
+
+}  // namespace isa::daemon

@@ -1,0 +1,94 @@
+// isa-service: the ISA actuator service daemon (design.md). See service/daemon/src/service.hpp.
+#include <signal.h>
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+#include <string>
+#include <thread>
+
+#include "isa/config/field_visitor.hpp"
+#include "isa/service/service_config.hpp"
+#include "service.hpp"
+
+namespace {
+
+constexpr int kExitConfigError = 2;
+
+std::string default_config_path() {
+  const std::filesystem::path installed =
+      std::filesystem::path(ISA_INSTALL_DATADIR) / "isa-service.yaml";
+  if (std::filesystem::exists(installed)) return installed.string();
+  return std::string(ISA_SOURCE_DIR) + "/service/config/isa-service.yaml";
+}
+
+// Loads and validates; prints every problem and returns false on error.
+bool load(const std::string& path, isa::service::ServiceConfig& config) {
+  try {
+    config = isa::service::load_service_config(path);
+  } catch (const isa::config::ConfigError& e) {
+    for (const std::string& problem : e.problems()) std::fprintf(stderr, "%s\n", problem.c_str());
+    return false;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: %s\n", path.c_str(), e.what());
+    return false;
+  }
+  const std::vector<std::string> problems = isa::daemon::check_consistency(config);
+  for (const std::string& problem : problems)
+    std::fprintf(stderr, "%s: %s\n", path.c_str(), problem.c_str());
+  return problems.empty();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"isa-service: real-time networked motion control of the Moog ISA over DDS"};
+  std::string config_path = default_config_path();
+  bool check_only = false;
+  app.add_option("--config", config_path, "service configuration file (YAML)")
+      ->capture_default_str();
+  app.add_flag("--check-config", check_only,
+               "load and validate the configuration, print any problems and exit "
+               "(0: fine, 2: errors)");
+  app.set_version_flag("--version", std::string("isa-service ") + ISA_VERSION);
+  CLI11_PARSE(app, argc, argv);
+
+  isa::service::ServiceConfig config;
+  if (!load(config_path, config)) return kExitConfigError;
+  if (check_only) {
+    std::printf("%s: configuration OK (%zu actuator(s), domain %d)\n", config_path.c_str(),
+                config.actuators.size(), config.dds.domain_id);
+    return 0;
+  }
+
+  // Every thread (Cyclone's included) inherits this mask: only the signal thread gets them.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  spdlog::info("isa-service {} starting with {}", ISA_VERSION, config_path);
+  try {
+    isa::daemon::Service service(std::move(config));
+    std::thread signal_thread([&service, signals] {
+      int received = 0;
+      sigwait(&signals, &received);
+      spdlog::info("signal {} received", received);
+      service.request_stop();
+    });
+    signal_thread.detach();
+    const int code = service.run();
+    spdlog::info("isa-service stopped");
+    spdlog::shutdown();
+    return code;
+  } catch (const isa::config::ConfigError& e) {
+    for (const std::string& problem : e.problems()) spdlog::error("{}", problem);
+    return kExitConfigError;
+  } catch (const std::exception& e) {
+    spdlog::error("start-up failed: {}", e.what());
+    return 1;
+  }
+}

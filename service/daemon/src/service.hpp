@@ -1,0 +1,40 @@
+// The isa-service process: the hosted actuators, the RT loop that steps them, and the non-RT
+// DDS side (one participant; telemetry and status out; state commands and setpoints in,
+// validated before anything reaches the RT thread).
+//
+// Threads: the RT loop (isa::rt::PeriodicLoop); a telemetry publisher woken by the RT side
+// through an eventfd; the caller's thread, which runs the command/status loop in run() until
+// request_stop().
+#pragma once
+
+#include <atomic>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "isa/service/service_config.hpp"
+
+namespace isa::daemon {
+
+// Problems that --check-config reports beyond what load_service_config checks (empty: fine).
+std::vector<std::string> check_consistency(const service::ServiceConfig& config);
+
+class Service {
+ public:
+  explicit Service(service::ServiceConfig config);
+  ~Service();
+  Service(const Service&) = delete;
+  Service& operator=(const Service&) = delete;
+
+  // Runs until request_stop(); then valve null, DISABLED published, everything flushed.
+  // Returns the process exit code. Throws on start-up failures (DDS, loop).
+  int run();
+  // Async-signal-safe enough for a signal-handling thread: sets a flag and wakes run().
+  void request_stop();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace isa::daemon

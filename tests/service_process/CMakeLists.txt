@@ -1,0 +1,8 @@
+# The real isa-service process on a private loopback domain, driven over DDS.
+add_executable(isa_service_process_tests service_process_test.cpp)
+target_link_libraries(isa_service_process_tests PRIVATE isa::idl GTest::gtest_main)
+target_compile_definitions(isa_service_process_tests PRIVATE
+  ISA_SERVICE_EXE="$<TARGET_FILE:isa-service>"
+  ISA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(isa_service_process_tests isa-service)
+gtest_discover_tests(isa_service_process_tests DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 60)
