@@ -10,11 +10,9 @@
 
 namespace isa::idl::test {
 
-dds_domainid_t use_private_loopback_domain() {
-  const std::string path = "/tmp/isa-idl-test-" + std::to_string(getpid()) + ".xml";
-  {
-    std::ofstream file(path);
-    file << R"(<CycloneDDS xmlns="https://cdds.io/config"><Domain id="any">
+void write_loopback_config(const std::string& path) {
+  std::ofstream file(path);
+  file << R"(<CycloneDDS xmlns="https://cdds.io/config"><Domain id="any">
   <General><Interfaces><NetworkInterface name="lo"/></Interfaces>
            <AllowMulticast>false</AllowMulticast></General>
   <Discovery><ParticipantIndex>auto</ParticipantIndex>
@@ -22,8 +20,12 @@ dds_domainid_t use_private_loopback_domain() {
              <Peers><Peer address="127.0.0.1"/></Peers></Discovery>
 </Domain></CycloneDDS>
 )";
-    if (!file) throw std::runtime_error("cannot write " + path);
-  }
+  if (!file) throw std::runtime_error("cannot write " + path);
+}
+
+dds_domainid_t use_private_loopback_domain() {
+  const std::string path = "/tmp/isa-idl-test-" + std::to_string(getpid()) + ".xml";
+  write_loopback_config(path);
   const std::string uri = "file://" + path;
   setenv("CYCLONEDDS_URI", uri.c_str(), 1);
   // Cyclone reads the file when the domain is created; a file left in /tmp is harmless, but

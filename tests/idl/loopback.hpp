@@ -6,13 +6,17 @@
 
 #include <chrono>
 #include <cstdint>
+#include <string>
 
 #include "isa/idl/dds.hpp"
 
 namespace isa::idl::test {
 
-// Writes the loopback configuration (unicast discovery on lo, see
-// shared/notes/cyclonedds-0.10.md) to a temporary file, points CYCLONEDDS_URI at it, and
+// Writes the single-host loopback configuration (unicast discovery on lo, see
+// shared/notes/cyclonedds-0.10.md) to `path`; throws if it cannot.
+void write_loopback_config(const std::string& path);
+
+// Writes the loopback configuration to a temporary file, points CYCLONEDDS_URI at it, and
 // returns a domain id derived from the process id, so parallel test processes do not meet.
 dds_domainid_t use_private_loopback_domain();
 

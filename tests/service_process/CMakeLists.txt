@@ -1,6 +1,6 @@
 # The real isa-service process on a private loopback domain, driven over DDS.
 add_executable(isa_service_process_tests service_process_test.cpp)
-target_link_libraries(isa_service_process_tests PRIVATE isa::idl GTest::gtest_main)
+target_link_libraries(isa_service_process_tests PRIVATE isa_idl_test_support GTest::gtest_main)
 target_compile_definitions(isa_service_process_tests PRIVATE
   ISA_SERVICE_EXE="$<TARGET_FILE:isa-service>"
   ISA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

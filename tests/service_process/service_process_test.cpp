@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "isa/idl/dds.hpp"
+#include "loopback.hpp"
 
 extern char** environ;
 
@@ -68,18 +69,7 @@ class ServiceProcess : public ::testing::Test {
     const std::string base = "/tmp/isa-service-test-" + std::to_string(getpid());
     xml_path_ = base + ".xml";
     config_path_ = base + ".yaml";
-    {
-      std::ofstream xml(xml_path_);
-      xml << R"(<CycloneDDS xmlns="https://cdds.io/config"><Domain id="any">
-  <General><Interfaces><NetworkInterface name="lo"/></Interfaces>
-           <AllowMulticast>false</AllowMulticast></General>
-  <Discovery><ParticipantIndex>auto</ParticipantIndex>
-             <MaxAutoParticipantIndex>20</MaxAutoParticipantIndex>
-             <Peers><Peer address="127.0.0.1"/></Peers></Discovery>
-</Domain></CycloneDDS>
-)";
-      ASSERT_TRUE(xml.good());
-    }
+    isa::idl::test::write_loopback_config(xml_path_);
     // Domains 201..230: apart from the in-process DDS tests' 1..200.
     domain_ = 201 + getpid() % 30;
     std::string yaml = read_file(std::string(ISA_SOURCE_DIR) + "/service/config/isa-service.yaml");
