@@ -20,6 +20,15 @@ include(GNUInstallDirs)
 include(cmake/IsaLibrary.cmake)
 # Where the programs look for their installed default configuration files.
 set(ISA_INSTALL_DATADIR "${CMAKE_INSTALL_FULL_DATADIR}/isa-service")
+# The source revision, for the provenance the service publishes (Status.git_revision) and
+# recordings carry. Taken at configure time: re-run cmake to refresh it.
+execute_process(COMMAND git describe --always --dirty
+                WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                OUTPUT_VARIABLE ISA_GIT_REVISION OUTPUT_STRIP_TRAILING_WHITESPACE
+                ERROR_QUIET RESULT_VARIABLE isa_git_result)
+if(NOT isa_git_result EQUAL 0 OR ISA_GIT_REVISION STREQUAL "")
+  set(ISA_GIT_REVISION "unknown")
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)

@@ -9,6 +9,9 @@ target_include_directories(isa_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(isa_daemon PUBLIC isa::service_config isa::state_machine isa::control
                       isa::plant isa::rt isa::idl spdlog::spdlog Threads::Threads)
 
+target_compile_definitions(isa_daemon PRIVATE
+  ISA_VERSION="${PROJECT_VERSION}" ISA_GIT_REVISION="${ISA_GIT_REVISION}")
+
 add_executable(isa-service src/main.cpp)
 target_link_libraries(isa-service PRIVATE isa_daemon CLI11::CLI11)
 target_compile_definitions(isa-service PRIVATE

@@ -284,6 +284,9 @@ struct Service::Impl {
       st.loop.late_cycles = stats.late_wakeups;
     }
     st.loop.telemetry_drops = telemetry_drops.load(std::memory_order_relaxed);
+    copy_text(st.service_version, ISA_VERSION);
+    copy_text(st.git_revision, ISA_GIT_REVISION);
+    copy_text(st.plant_parameter_file, c.plant_parameter_file);
     const dds_return_t rc = status_writer->write(st);
     if (rc < 0) spdlog::warn("status write failed: {}", idl::error_text(rc));
   }
