@@ -1,0 +1,1 @@
+# isactl: the command-line client.

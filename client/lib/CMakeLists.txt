@@ -1,0 +1,1 @@
+# isa::client: the C++ client library (DDS and the IDL only).

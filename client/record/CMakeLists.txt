@@ -1,0 +1,1 @@
+# isa-record: the logging client.

@@ -1,0 +1,1 @@
+# isa::motion: motion commands, setpoint interpolation and the demand pipeline.

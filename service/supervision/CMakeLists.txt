@@ -1,0 +1,1 @@
+# isa::supervision: fault monitors and the safe state.

@@ -1,0 +1,1 @@
+# Motion commands and the demand pipeline tests.

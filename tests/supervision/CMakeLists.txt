@@ -1,0 +1,1 @@
+# Supervision (fault monitors, safe state) tests.
