@@ -61,5 +61,20 @@ TEST(LatencyHistogram, RandomDataWithinOneBinOfExact) {
   }
 }
 
+// A window holds only the samples added after the earlier copy: an early burst of large
+// values no longer dominates the window's percentiles or its maximum.
+TEST(LatencyHistogram, WindowSinceAnEarlierCopyHoldsOnlyTheNewSamples) {
+  LatencyHistogram h(1000);
+  for (int i = 0; i < 100; ++i) h.add(50'000);
+  const LatencyHistogram earlier = h;
+  for (int i = 0; i < 10; ++i) h.add(2'500);
+  const LatencyHistogram window = h.since(earlier);
+  EXPECT_EQ(window.count(), 10u);
+  EXPECT_EQ(window.percentile(0.99), 3'000);
+  EXPECT_EQ(window.max_ns(), 3'000);
+  EXPECT_EQ(h.percentile(0.5), 50'000);
+  EXPECT_EQ(h.since(h).count(), 0u);
+}
+
 }  // namespace
 }  // namespace isa::rt

@@ -32,4 +32,17 @@ std::int64_t LatencyHistogram::percentile(double q) const noexcept {
   return max_ns_;
 }
 
+LatencyHistogram LatencyHistogram::since(const LatencyHistogram& earlier) const noexcept {
+  LatencyHistogram window(bin_width_ns_);
+  for (int i = 0; i < kBinCount; ++i) {
+    const auto index = static_cast<std::size_t>(i);
+    const std::uint64_t before = earlier.bins_[index];
+    window.bins_[index] = bins_[index] > before ? bins_[index] - before : 0;
+    window.count_ += window.bins_[index];
+    if (window.bins_[index] > 0) window.max_ns_ = std::min(bin_width_ns_ * (i + 1), max_ns_);
+  }
+  if (window.bins_[kBinCount - 1] > 0) window.max_ns_ = max_ns_;
+  return window;
+}
+
 }  // namespace isa::rt

@@ -76,6 +76,7 @@ PeriodicLoop::PeriodicLoop(LoopConfig config, Callback callback)
   if (config_.histogram_bin_ns == 0) config_.histogram_bin_ns = config_.period_ns / 64;
   LoopStats initial;
   initial.latency = LatencyHistogram(config_.histogram_bin_ns);
+  initial.execution = LatencyHistogram(config_.execution_bin_ns());
   stats_out_.write(initial);
 }
 
@@ -125,6 +126,7 @@ void PeriodicLoop::run(std::int64_t start_ns) {
                            config_.max_catch_up_cycles);
   LoopStats local;
   local.latency = LatencyHistogram(config_.histogram_bin_ns);
+  local.execution = LatencyHistogram(config_.execution_bin_ns());
   std::uint32_t until_publish = config_.stats_every_wakeups;
 
   while (!stop_.load(std::memory_order_relaxed)) {
@@ -145,9 +147,11 @@ void PeriodicLoop::run(std::int64_t start_ns) {
       info.scheduled_ns = scheduler.due_ns(info.cycle);
       info.periods = i == 0 ? plan.first_periods : 1;
       info.catch_up = i > 0;
+      info.late = plan.late;
       callback_(info);
       const std::int64_t call_end_ns = monotonic_now_ns();
       local.max_execution_ns = std::max(local.max_execution_ns, call_end_ns - call_start_ns);
+      local.execution.add(call_end_ns - call_start_ns);
       call_start_ns = call_end_ns;
     }
     local.calls += plan.calls;

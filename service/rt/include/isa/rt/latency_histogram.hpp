@@ -28,6 +28,10 @@ class LatencyHistogram {
 
   // q in [0, 1]; 0 when empty.
   std::int64_t percentile(double q) const noexcept;
+  // The samples added after `earlier` (a copy of this histogram taken before, same bin
+  // width): a window for percentiles that do not freeze over a months-long run. Its maximum
+  // is the upper edge of the highest bin that gained a sample, clipped to this maximum.
+  LatencyHistogram since(const LatencyHistogram& earlier) const noexcept;
 
   std::uint64_t count() const noexcept { return count_; }
   std::int64_t max_ns() const noexcept { return max_ns_; }

@@ -23,6 +23,7 @@
 // must be RT-safe too. start(), stop() and stats() are non-RT.
 #pragma once
 
+#include <algorithm>
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -45,6 +46,8 @@ struct LoopConfig {
   int fifo_priority = 80;
   bool lock_memory = true;            // mlockall(MCL_CURRENT | MCL_FUTURE), process-wide
   std::int64_t histogram_bin_ns = 0;  // 0: period_ns / 64 (a range of 4 periods)
+  // Execution-time histogram bins: a range of one period (longer calls: the open last bin).
+  std::int64_t execution_bin_ns() const { return std::max<std::int64_t>(period_ns / 256, 1); }
   std::uint32_t stats_every_wakeups = 100;
 
   // Empty if valid, else which field is wrong, its value and the allowed range.
@@ -57,6 +60,7 @@ struct CycleInfo {
   std::int64_t scheduled_ns = 0;  // CLOCK_MONOTONIC time the slot was due
   std::uint32_t periods = 1;      // periods since the previous call (1 on time)
   bool catch_up = false;          // a back-to-back call of a kCatchUp burst
+  bool late = false;              // the wake-up was at least one period late
 };
 
 // Timing statistics, RT-written, copied out for the non-RT reader.
@@ -69,6 +73,7 @@ struct LoopStats {
   std::int64_t max_latency_ns = 0;
   std::int64_t max_execution_ns = 0;  // one callback call
   LatencyHistogram latency{};         // wake-up latency of every wake-up
+  LatencyHistogram execution{};       // execution time of every callback call
 };
 
 // The late wake-up policy as a pure function of times: RT-safe, no clock, no thread.
