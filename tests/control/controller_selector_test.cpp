@@ -123,6 +123,30 @@ TEST(ControllerSelector, TransferOffsetStartsAtTheJumpAndDecays) {
   EXPECT_NEAR(selector.output().spool_demand_m, linear_u + offset0 * std::exp(-5.0), 1e-12);
 }
 
+// After reset() (the loop closes afresh) a controller change made while the loop was open
+// starts without a transfer offset: the last closed-loop output is history.
+TEST(ControllerSelector, ResetStartsTheNextControllerWithoutTransfer) {
+  const NominalModel model(plant::default_plant_params());
+  SlidingModeController smc(model, SmcTuning{});
+  LinearController linear(model, LinearTuning{});
+  ControllerSelector selector(model, smc, linear, ControllerKind::kSlidingMode,
+                              ControllerSelector::Params{});
+  plant::SensorFrame frame;
+  frame.chamber_pressure_1_Pa = 80e5;
+  frame.chamber_pressure_2_Pa = 110e5;
+  frame.supply_pressure_Pa = 200e5;
+  frame.return_pressure_Pa = 1e5;
+  const StateEstimate x{0.05, 0.0, 0.0};
+  for (int i = 0; i < 10; ++i) selector.step(frame, x, Demand{0.0502, 0.0, 0.0, 0.0}, 1e-4);
+  selector.select(ControllerKind::kLinear);
+  selector.reset();
+  const ControllerSelector::Output& first =
+      selector.step(frame, x, Demand{0.05, 0.0, 0.0, 0.0}, 1e-4);
+  EXPECT_EQ(first.kind, ControllerKind::kLinear);
+  EXPECT_EQ(first.transfer_offset_m, 0.0);
+  EXPECT_DOUBLE_EQ(first.spool_demand_m, selector.linear_output().spool_demand_m);
+}
+
 TEST(ControllerSelector, RejectionNamesFieldValueAndRange) {
   ControllerSelector::Params p;
   p.transfer_time_constant_s = 0.0;

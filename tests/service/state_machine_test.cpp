@@ -78,6 +78,7 @@ const std::vector<Expected> kExpected = {
   {S::kInit, E::kStopComplete,    O::kNoChange,   kSame,         R::kNotApplicable},
   {S::kInit, E::kFaultDetected,   O::kTransition, S::kFault,     R::kFaultDetected},
   {S::kInit, E::kFaultCleared,    O::kNoChange,   kSame,         R::kNotApplicable},
+  {S::kInit, E::kOwnerLost,      O::kNoChange,   kSame,         R::kNotApplicable},
 
   {S::kDisabled, E::kEnable,          O::kTransition, S::kHold,  R::kEnableCommand},
   {S::kDisabled, E::kHold,            O::kRejected,   kSame,     R::kEnableFirst},
@@ -90,6 +91,7 @@ const std::vector<Expected> kExpected = {
   {S::kDisabled, E::kStopComplete,    O::kNoChange,   kSame,     R::kNotApplicable},
   {S::kDisabled, E::kFaultDetected,   O::kTransition, S::kFault, R::kFaultDetected},
   {S::kDisabled, E::kFaultCleared,    O::kNoChange,   kSame,     R::kNotApplicable},
+  {S::kDisabled, E::kOwnerLost,      O::kNoChange,   kSame,     R::kNotApplicable},
 
   {S::kHold, E::kEnable,          O::kNoChange,   kSame,        R::kAlreadyInState},
   {S::kHold, E::kHold,            O::kNoChange,   kSame,        R::kAlreadyInState},
@@ -102,6 +104,7 @@ const std::vector<Expected> kExpected = {
   {S::kHold, E::kStopComplete,    O::kNoChange,   kSame,        R::kNotApplicable},
   {S::kHold, E::kFaultDetected,   O::kTransition, S::kFault,    R::kFaultDetected},
   {S::kHold, E::kFaultCleared,    O::kNoChange,   kSame,        R::kNotApplicable},
+  {S::kHold, E::kOwnerLost,      O::kNoChange,   kSame,        R::kNotApplicable},
 
   {S::kActive, E::kEnable,          O::kNoChange,   kSame,        R::kAlreadyInState},
   {S::kActive, E::kHold,            O::kTransition, S::kStopping, R::kHoldCommand},
@@ -114,6 +117,7 @@ const std::vector<Expected> kExpected = {
   {S::kActive, E::kStopComplete,    O::kNoChange,   kSame,        R::kNotApplicable},
   {S::kActive, E::kFaultDetected,   O::kTransition, S::kFault,    R::kFaultDetected},
   {S::kActive, E::kFaultCleared,    O::kNoChange,   kSame,        R::kNotApplicable},
+  {S::kActive, E::kOwnerLost,      O::kTransition, S::kStopping, R::kOwnerLost},
 
   {S::kStopping, E::kEnable,          O::kNoChange,   kSame,        R::kAlreadyInState},
   {S::kStopping, E::kHold,            O::kNoChange,   kSame,        R::kAlreadyStopping},
@@ -126,6 +130,7 @@ const std::vector<Expected> kExpected = {
   {S::kStopping, E::kStopComplete,    O::kTransition, S::kHold,     R::kStopComplete},
   {S::kStopping, E::kFaultDetected,   O::kTransition, S::kFault,    R::kFaultDetected},
   {S::kStopping, E::kFaultCleared,    O::kNoChange,   kSame,        R::kNotApplicable},
+  {S::kStopping, E::kOwnerLost,      O::kNoChange,   kSame,        R::kAlreadyStopping},
 
   // FAULT with its cause still present (RESET after the cause is gone: its own test).
   {S::kFault, E::kEnable,          O::kRejected, kSame, R::kInFault},
@@ -139,6 +144,7 @@ const std::vector<Expected> kExpected = {
   {S::kFault, E::kStopComplete,    O::kNoChange, kSame, R::kNotApplicable},
   {S::kFault, E::kFaultDetected,   O::kNoChange, kSame, R::kFaultLatched},
   {S::kFault, E::kFaultCleared,    O::kNoChange, kSame, R::kFaultCauseGone},
+  {S::kFault, E::kOwnerLost,      O::kNoChange, kSame, R::kNotApplicable},
 };
 // clang-format on
 

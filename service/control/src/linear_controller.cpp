@@ -112,7 +112,12 @@ LinearController::LinearController(const NominalModel& model, const LinearTuning
       ka_s2_(design_.acceleration_gain_s2) {}
 
 void LinearController::set_tuning(const LinearTuning& tuning) {
-  design_ = design_linear_controller(*model_, tuning);
+  stage_design(tuning, design_linear_controller(*model_, tuning));
+}
+
+void LinearController::stage_design(const LinearTuning& tuning,
+                                    const LinearDesign& design) noexcept {
+  design_ = design;
   tuning_ = tuning;
 }
 

@@ -23,40 +23,46 @@ using R = Reason;
 
 // THE transition table: one row per state, one column per event, in Event order:
 //   enable, hold, activate, disable, quick_stop, reset,
-//   init_complete, setpoint_timeout, stop_complete, fault_detected, fault_cleared
+//   init_complete, setpoint_timeout, stop_complete, fault_detected, fault_cleared, owner_lost
 // clang-format off
 constexpr std::array<std::array<Rule, kEventCount>, kStateCount> kTable{{
   // INIT
   {{reject(R::kInitialising), reject(R::kInitialising), reject(R::kInitialising),
     reject(R::kInitialising), reject(R::kInitialising), reject(R::kInitialising),
     go(S::kDisabled, R::kBackendReady), stay(R::kNotApplicable), stay(R::kNotApplicable),
-    go(S::kFault, R::kFaultDetected), stay(R::kNotApplicable)}},
+    go(S::kFault, R::kFaultDetected), stay(R::kNotApplicable),
+    stay(R::kNotApplicable)}},
   // DISABLED
   {{go(S::kHold, R::kEnableCommand), reject(R::kEnableFirst), reject(R::kEnableFirst),
     stay(R::kAlreadyInState), stay(R::kAlreadyAtRest), reject(R::kNoFaultToReset),
     stay(R::kNotApplicable), stay(R::kNotApplicable), stay(R::kNotApplicable),
-    go(S::kFault, R::kFaultDetected), stay(R::kNotApplicable)}},
+    go(S::kFault, R::kFaultDetected), stay(R::kNotApplicable),
+    stay(R::kNotApplicable)}},
   // HOLD
   {{stay(R::kAlreadyInState), stay(R::kAlreadyInState), go(S::kActive, R::kActivateCommand),
     go(S::kDisabled, R::kDisableCommand), stay(R::kAlreadyAtRest), reject(R::kNoFaultToReset),
     stay(R::kNotApplicable), stay(R::kNotApplicable), stay(R::kNotApplicable),
-    go(S::kFault, R::kFaultDetected), stay(R::kNotApplicable)}},
+    go(S::kFault, R::kFaultDetected), stay(R::kNotApplicable),
+    stay(R::kNotApplicable)}},
   // ACTIVE
   {{stay(R::kAlreadyInState), go(S::kStopping, R::kHoldCommand), stay(R::kAlreadyInState),
     go(S::kDisabled, R::kDisableCommand), go(S::kStopping, R::kQuickStopCommand),
     reject(R::kNoFaultToReset),
     stay(R::kNotApplicable), go(S::kStopping, R::kSetpointTimeout), stay(R::kNotApplicable),
-    go(S::kFault, R::kFaultDetected), stay(R::kNotApplicable)}},
+    go(S::kFault, R::kFaultDetected), stay(R::kNotApplicable),
+    go(S::kStopping, R::kOwnerLost)}},
   // STOPPING
   {{stay(R::kAlreadyInState), stay(R::kAlreadyStopping), reject(R::kWaitForHold),
     go(S::kDisabled, R::kDisableCommand), stay(R::kAlreadyStopping), reject(R::kNoFaultToReset),
     stay(R::kNotApplicable), stay(R::kAlreadyStopping), go(S::kHold, R::kStopComplete),
-    go(S::kFault, R::kFaultDetected), stay(R::kNotApplicable)}},
+    go(S::kFault, R::kFaultDetected), stay(R::kNotApplicable),
+    stay(R::kAlreadyStopping)}},
   // FAULT
   {{reject(R::kInFault), reject(R::kInFault), reject(R::kInFault),
     reject(R::kInFault), reject(R::kInFault), go_if_no_fault(S::kDisabled, R::kResetCommand),
     stay(R::kNotApplicable), stay(R::kNotApplicable), stay(R::kNotApplicable),
-    stay(R::kFaultLatched), stay(R::kFaultCauseGone)}},
+    stay(R::kFaultLatched), stay(R::kFaultCauseGone),
+    stay(R::kNotApplicable)}},
 }};
 // clang-format on
 
@@ -143,6 +149,8 @@ std::string_view to_string(Event event) {
       return "fault_detected";
     case Event::kFaultCleared:
       return "fault_cleared";
+    case Event::kOwnerLost:
+      return "owner_lost";
   }
   return "unknown";
 }
@@ -181,6 +189,8 @@ std::string_view to_string(Reason reason) {
       return "fault detected: valve to the safe command";
     case Reason::kResetCommand:
       return "reset command: faults cleared";
+    case Reason::kOwnerLost:
+      return "owner released or lost (lease expired): decelerating to rest";
     case Reason::kAlreadyInState:
       return "already in that state";
     case Reason::kAlreadyStopping:

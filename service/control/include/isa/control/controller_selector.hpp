@@ -50,6 +50,12 @@ class ControllerSelector {
 
   // RT-safe. Takes effect at the next step().
   void select(ControllerKind kind) { requested_ = kind; }
+  // RT-safe. The loop closes afresh (e.g. DISABLED -> HOLD): the next step() starts the
+  // requested controller without a transfer from the last closed-loop output.
+  void reset() {
+    started_ = false;
+    output_.transfer_offset_m = 0.0;
+  }
   // RT-safe.
   const Output& step(const plant::SensorFrame& frame, const StateEstimate& estimate,
                      const Demand& demand, double dt_s);

@@ -115,6 +115,9 @@ class LinearController {
   // Designs for a validated tuning and stages the gains (not RT: may throw). The slew starts
   // at the next step; dual_gain_compensation changes at once.
   void set_tuning(const LinearTuning& tuning);
+  // RT-safe: stages a design made (and validated) elsewhere with design_linear_controller,
+  // so the RT thread never designs.
+  void stage_design(const LinearTuning& tuning, const LinearDesign& design) noexcept;
   // RT-safe. Jumps the active gains to the staged design (e.g. while DISABLED).
   void reset();
 

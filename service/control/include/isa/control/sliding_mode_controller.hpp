@@ -54,6 +54,9 @@ class SlidingModeController {
   // Stages a validated tuning (validate() first; not RT: may throw). The slew starts at the
   // next step.
   void set_tuning(const SmcTuning& tuning);
+  // RT-safe: stages a tuning the caller has already validated (the service validates on its
+  // network side and hands the value to the RT thread).
+  void stage_validated_tuning(const SmcTuning& tuning) noexcept { target_ = tuning; }
   // Re-initialises the boundary layer for a demand at rest (e.g. on entering HOLD).
   void reset(const Demand& demand);
 

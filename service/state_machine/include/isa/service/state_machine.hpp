@@ -1,7 +1,7 @@
 // The actuator state machine (design.md; CiA 402 / CiA 408 inspired):
 //
 //   INIT --init_complete--> DISABLED --enable--> HOLD --activate--> ACTIVE
-//   ACTIVE --hold | quick_stop | setpoint_timeout--> STOPPING --stop_complete--> HOLD
+//   ACTIVE --hold | quick_stop | setpoint_timeout | owner_lost--> STOPPING --stop_complete--> HOLD
 //   HOLD | ACTIVE | STOPPING --disable--> DISABLED
 //   any state --fault_detected--> FAULT --reset (no fault cause present)--> DISABLED
 //
@@ -64,8 +64,9 @@ enum class Event : std::uint8_t {
   kStopComplete = 8,     // STOPPING reached rest
   kFaultDetected = 9,    // a fault cause appeared (the faults are passed along)
   kFaultCleared = 10,    // fault causes went away (the faults are passed along)
+  kOwnerLost = 11,       // the owner released its rights or its lease expired
 };
-inline constexpr std::size_t kEventCount = 11;
+inline constexpr std::size_t kEventCount = 12;
 
 constexpr Event to_event(Command command) {
   return static_cast<Event>(command);
@@ -90,6 +91,7 @@ enum class Reason : std::uint8_t {
   kDisableCommand,
   kFaultDetected,
   kResetCommand,
+  kOwnerLost,
   // No change.
   kAlreadyInState,
   kAlreadyStopping,
