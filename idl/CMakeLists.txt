@@ -12,7 +12,16 @@ add_library(isa_idl STATIC ${isa_idl_generated_sources})
 add_library(isa::idl ALIAS isa_idl)
 target_include_directories(isa_idl PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>)
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(isa_idl PUBLIC CycloneDDS::ddsc)
 target_compile_features(isa_idl PUBLIC cxx_std_20)
 target_sources(isa_idl PRIVATE src/qos.cpp src/dds.cpp)
+
+# Installed and exported: the client library (isa::client) links it publicly.
+set_target_properties(isa_idl PROPERTIES EXPORT_NAME idl)
+install(TARGETS isa_idl EXPORT isa_serviceTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/isa.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
