@@ -1,0 +1,30 @@
+// Names of the IDL's enumerations and bit sets, for people and for command lines: to_text()
+// gives the lower-case name ("accepted", "rejected_not_owner", "active"), parse_*() reads it
+// back (nullopt for anything else). A value outside the enumeration reads "unknown(<n>)".
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "isa/idl/types.hpp"
+
+namespace isa::client {
+
+std::string to_text(isa_v1_ResultCode code);
+std::string to_text(isa_v1_ActuatorState state);
+std::string to_text(isa_v1_StateCommandKind command);
+std::string to_text(isa_v1_MotionKind kind);
+std::string to_text(isa_v1_ControllerKind kind);
+std::string to_text(isa_v1_DemandSource source);
+std::string to_text(isa_v1_BackendKind backend);
+
+std::optional<isa_v1_StateCommandKind> parse_state_command(std::string_view text);
+std::optional<isa_v1_ControllerKind> parse_controller_kind(std::string_view text);
+std::optional<isa_v1_DemandSource> parse_demand_source(std::string_view text);
+
+// FAULT_* bits as "following_error|supply_pressure_loss" ("none" for 0; unnamed bits as hex).
+std::string fault_text(std::uint32_t fault_bits);
+
+}  // namespace isa::client

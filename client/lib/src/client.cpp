@@ -1,0 +1,166 @@
+#include "isa/client/client.hpp"
+
+#include <cstdio>
+#include <cstring>
+
+#include "client_impl.hpp"
+#include "isa/client/identity.hpp"
+#include "text_field.hpp"
+
+namespace isa::client {
+
+namespace {
+
+constexpr std::size_t kStatusBatch = 64;  // the QoS table's instance limit per topic
+
+double seconds(std::chrono::nanoseconds d) {
+  return std::chrono::duration<double>(d).count();
+}
+
+}  // namespace
+
+TimeoutError no_answer(const std::string& what, std::uint64_t request_id,
+                       std::chrono::nanoseconds timeout) {
+  char text[96];
+  std::snprintf(text, sizeof text, " (request_id %llu): no answer from the service within %.3g s",
+                static_cast<unsigned long long>(request_id), seconds(timeout));
+  return TimeoutError(what + text);
+}
+
+Client::Impl::Impl(const ClientOptions& options)
+    : participant(options.domain),
+      client_id(options.client_id != 0 ? options.client_id : random_client_id()),
+      name(options.name.empty() ? default_client_name("isa-client") : options.name),
+      domain(options.domain),
+      status_topic(participant),
+      status_reader(participant, status_topic, kStatusBatch),
+      status_wait(participant, status_reader.handle()),
+      ownership_topic(participant),
+      ownership_reader(participant, ownership_topic, kStatusBatch),
+      ownership_wait(participant, ownership_reader.handle()) {}
+
+void Client::Impl::take_statuses() {
+  while (status_reader.take() > 0) {
+    for (std::size_t i = 0; i < status_reader.count(); ++i) {
+      const isa_v1_Status& status = status_reader.sample(i);
+      if (status_reader.valid(i)) {
+        statuses[status.actuator_id] = status;
+      } else if (status_reader.info(i).instance_state != DDS_IST_ALIVE) {
+        statuses.erase(status.actuator_id);  // invalid samples carry the key
+      }
+    }
+    if (status_reader.count() < status_reader.capacity()) break;
+  }
+}
+
+std::optional<isa_v1_Status> Client::Impl::wait_for_status(std::uint32_t actuator_id,
+                                                           Clock::time_point deadline) {
+  for (;;) {
+    take_statuses();
+    if (auto it = statuses.find(actuator_id); it != statuses.end()) return it->second;
+    if (!status_wait.wait_until(deadline)) {
+      take_statuses();
+      if (auto it = statuses.find(actuator_id); it != statuses.end()) return it->second;
+      return std::nullopt;
+    }
+  }
+}
+
+isa_v1_Status Client::Impl::require_actuator(std::uint32_t actuator_id,
+                                             Clock::time_point deadline) {
+  const Clock::time_point start = Clock::now();
+  std::optional<isa_v1_Status> status = wait_for_status(actuator_id, deadline);
+  if (!status) throw UnknownActuatorError(actuator_id, seconds(deadline - start));
+  return *status;
+}
+
+Client::Client(const ClientOptions& options) : impl_(std::make_unique<Impl>(options)) {}
+Client::~Client() = default;
+
+std::uint64_t Client::client_id() const {
+  return impl_->client_id;
+}
+const std::string& Client::name() const {
+  return impl_->name;
+}
+dds_domainid_t Client::domain() const {
+  return impl_->domain;
+}
+const idl::Participant& Client::participant() const {
+  return impl_->participant;
+}
+std::uint64_t Client::next_request_id() {
+  return ++impl_->last_request_id;
+}
+
+std::vector<ActuatorInfo> Client::actuators() {
+  impl_->take_statuses();
+  std::vector<ActuatorInfo> list;
+  for (const auto& [id, status] : impl_->statuses) {
+    ActuatorInfo info;
+    info.status = status;
+    info.ownership = ownership(id);
+    list.push_back(info);
+  }
+  return list;
+}
+
+std::vector<ActuatorInfo> Client::discover(std::chrono::nanoseconds timeout,
+                                           std::chrono::nanoseconds quiet) {
+  const Clock::time_point deadline = Clock::now() + timeout;
+  Clock::time_point quiet_until = deadline;
+  std::size_t seen = 0;
+  for (;;) {
+    impl_->take_statuses();
+    if (impl_->statuses.size() > seen) {
+      seen = impl_->statuses.size();
+      quiet_until = std::min(deadline, Clock::now() + quiet);
+    }
+    if (!impl_->status_wait.wait_until(quiet_until)) break;
+  }
+  return actuators();
+}
+
+std::optional<isa_v1_Status> Client::wait_for_status(std::uint32_t actuator_id,
+                                                     std::chrono::nanoseconds timeout) {
+  return impl_->wait_for_status(actuator_id, Clock::now() + timeout);
+}
+
+isa_v1_Status Client::require_actuator(std::uint32_t actuator_id,
+                                       std::chrono::nanoseconds timeout) {
+  return impl_->require_actuator(actuator_id, Clock::now() + timeout);
+}
+
+std::optional<isa_v1_OwnershipStatus> Client::ownership(std::uint32_t actuator_id) {
+  impl_->take_ownerships();
+  if (auto it = impl_->ownerships.find(actuator_id); it != impl_->ownerships.end())
+    return it->second;
+  return std::nullopt;
+}
+
+StateCommandResult to_result(const isa_v1_StateCommandResult& sample) {
+  StateCommandResult result;
+  result.code = sample.code;
+  result.reason = text_of(sample.reason);
+  result.state_before = sample.state_before;
+  result.state_after = sample.state_after;
+  return result;
+}
+
+StateCommandResult Client::command(std::uint32_t actuator_id, isa_v1_StateCommandKind command,
+                                   std::chrono::nanoseconds timeout) {
+  const Clock::time_point deadline = Clock::now() + timeout;
+  impl_->require_actuator(actuator_id, deadline);
+  StateChannel& channel = impl_->channel(impl_->state_channel);
+  channel.connect(deadline);
+  const isa_v1_StateCommand request{actuator_id, impl_->client_id, next_request_id(), command};
+  channel.send(request);
+  const bool answered = channel.wait_until(request.request_id, deadline,
+                                           [](const auto& results) { return !results.empty(); });
+  if (!answered) throw no_answer("state command", request.request_id, timeout);
+  StateCommandResult result = channel.results(request.request_id).front();
+  channel.forget(request.request_id);
+  return result;
+}
+
+}  // namespace isa::client

@@ -1,0 +1,77 @@
+// The inside of a Client: the participant, the Status and OwnershipStatus caches, and the
+// request channels, created on first use and kept (so their readers stay matched).
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "isa/client/client.hpp"
+#include "reader_wait.hpp"
+#include "request_channel.hpp"
+
+namespace isa::client {
+
+StateCommandResult to_result(const isa_v1_StateCommandResult& sample);
+TuningResult to_result(const isa_v1_TuningResult& sample);
+MotionResult to_result(const isa_v1_MotionResult& sample);
+
+using StateChannel =
+    RequestChannel<isa_v1_StateCommand, isa_v1_StateCommandResult, StateCommandResult>;
+using TuningChannel = RequestChannel<isa_v1_TuningRequest, isa_v1_TuningResult, TuningResult>;
+using MotionChannel = RequestChannel<isa_v1_MotionCommand, isa_v1_MotionResult, MotionResult>;
+
+struct Client::Impl {
+  explicit Impl(const ClientOptions& options);
+
+  // Takes the Status / OwnershipStatus samples that arrived into the caches; an instance
+  // that is no longer alive (its service went away) leaves the Status cache.
+  void take_statuses();
+  // Returns the OwnershipStatus samples that arrived (oldest first), after caching them.
+  std::vector<isa_v1_OwnershipStatus> take_ownerships();
+  std::optional<isa_v1_Status> wait_for_status(std::uint32_t actuator_id,
+                                               Clock::time_point deadline);
+  isa_v1_Status require_actuator(std::uint32_t actuator_id, Clock::time_point deadline);
+  OwnershipResult ownership_request(std::uint32_t actuator_id, isa_v1_OwnershipAction action,
+                                    std::chrono::nanoseconds timeout);
+
+  template <class Channel>
+  Channel& channel(std::unique_ptr<Channel>& slot) {
+    if (!slot)
+      slot = std::make_unique<Channel>(participant, client_id,
+                                       static_cast<typename Channel::Convert>(&to_result));
+    return *slot;
+  }
+
+  idl::Participant participant;
+  std::uint64_t client_id;
+  std::string name;
+  dds_domainid_t domain;
+  std::uint64_t last_request_id = 0;
+
+  idl::Topic<isa_v1_Status> status_topic;
+  idl::Reader<isa_v1_Status> status_reader;
+  ReaderWait status_wait;
+  std::map<std::uint32_t, isa_v1_Status> statuses;
+
+  idl::Topic<isa_v1_OwnershipStatus> ownership_topic;
+  idl::Reader<isa_v1_OwnershipStatus> ownership_reader;
+  ReaderWait ownership_wait;
+  std::map<std::uint32_t, isa_v1_OwnershipStatus> ownerships;
+
+  std::unique_ptr<idl::Topic<isa_v1_OwnershipRequest>> ownership_request_topic;
+  std::unique_ptr<idl::Writer<isa_v1_OwnershipRequest>> ownership_writer;
+
+  std::unique_ptr<StateChannel> state_channel;
+  std::unique_ptr<TuningChannel> tuning_channel;
+  std::unique_ptr<MotionChannel> motion_channel;
+};
+
+// "<what> (request_id N): no answer from the service within X s"
+TimeoutError no_answer(const std::string& what, std::uint64_t request_id,
+                       std::chrono::nanoseconds timeout);
+
+}  // namespace isa::client

@@ -1,0 +1,46 @@
+#include "isa/client/tuning.hpp"
+
+#include "client_impl.hpp"
+#include "text_field.hpp"
+
+namespace isa::client {
+
+isa_v1_TuningRequest tuning_from(const isa_v1_Status& status) {
+  isa_v1_TuningRequest request{};
+  request.actuator_id = status.actuator_id;
+  request.controller_kind = status.controller_kind;
+  request.demand_source = status.demand_source;
+  request.has_smc = false;
+  request.smc = status.smc;
+  request.has_linear = false;
+  request.linear = status.linear;
+  return request;
+}
+
+TuningResult to_result(const isa_v1_TuningResult& sample) {
+  TuningResult result;
+  result.code = sample.code;
+  result.reason = text_of(sample.reason);
+  return result;
+}
+
+TuningResult Client::tune(std::uint32_t actuator_id, const isa_v1_TuningRequest& tuning,
+                          std::chrono::nanoseconds timeout) {
+  const Clock::time_point deadline = Clock::now() + timeout;
+  impl_->require_actuator(actuator_id, deadline);
+  TuningChannel& channel = impl_->channel(impl_->tuning_channel);
+  channel.connect(deadline);
+  isa_v1_TuningRequest request = tuning;
+  request.actuator_id = actuator_id;
+  request.client_id = impl_->client_id;
+  request.request_id = next_request_id();
+  channel.send(request);
+  const bool answered = channel.wait_until(request.request_id, deadline,
+                                           [](const auto& results) { return !results.empty(); });
+  if (!answered) throw no_answer("tuning request", request.request_id, timeout);
+  TuningResult result = channel.results(request.request_id).front();
+  channel.forget(request.request_id);
+  return result;
+}
+
+}  // namespace isa::client
