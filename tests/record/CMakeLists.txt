@@ -1,1 +1,15 @@
-# isa-record tests.
+# isa-record tests: the recorder core with simulated time, and the real isa-record process on
+# a private loopback domain (domains 161..190) against a publisher in the test.
+add_executable(isa_record_tests
+  recording_parser.cpp
+  telemetry_csv_test.cpp
+  sequence_tracker_test.cpp
+  recorder_test.cpp
+  ../control/allocation_counter.cpp)
+target_link_libraries(isa_record_tests PRIVATE isa_record_core isa_idl_test_support
+                      GTest::gtest_main)
+target_compile_definitions(isa_record_tests PRIVATE
+  ISA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  ISA_RECORD_EXE="$<TARGET_FILE:isa-record>")
+add_dependencies(isa_record_tests isa-record)
+gtest_discover_tests(isa_record_tests DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 60)

@@ -1,0 +1,42 @@
+// The recorder: Telemetry and Status samples in, one recording per actuator out (see
+// actuator_recording.hpp for the files, the gap count and the provenance). Knows nothing of
+// DDS: the program feeds it what its readers take (main.cpp), tests feed it directly.
+//
+// Not real-time; times are the caller's monotonic clock in ns (simulated in tests).
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <set>
+#include <vector>
+
+#include "isa/record/actuator_recording.hpp"
+
+namespace isa::record {
+
+class Recorder {
+ public:
+  // `actuators`: the ids to record; empty: every actuator seen.
+  Recorder(RecordingOptions options, std::set<std::uint32_t> actuators);
+  Recorder(const Recorder&) = delete;
+  Recorder& operator=(const Recorder&) = delete;
+
+  void on_status(const isa_v1_Status& status, std::int64_t now_ns);
+  void on_telemetry(const isa_v1_Telemetry& sample, std::int64_t now_ns);
+  void poll(std::int64_t now_ns);
+  void finish(std::int64_t now_ns);
+
+  // One entry per actuator seen, by id.
+  std::vector<ActuatorSummary> summary() const;
+
+ private:
+  // The recording of `actuator_id`, or null if it is not to be recorded.
+  ActuatorRecording* recording(std::uint32_t actuator_id);
+
+  const RecordingOptions options_;  // the recordings refer to it
+  const std::set<std::uint32_t> actuators_;
+  std::map<std::uint32_t, ActuatorRecording> recordings_;
+};
+
+}  // namespace isa::record

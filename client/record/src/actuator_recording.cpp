@@ -1,0 +1,81 @@
+#include "isa/record/actuator_recording.hpp"
+
+#include <cstdio>
+
+namespace isa::record {
+
+ActuatorRecording::ActuatorRecording(std::uint32_t actuator_id, const RecordingOptions& options)
+    : actuator_id_(actuator_id), options_(options) {
+  waiting_.reserve(kMaxWaitingSamples);
+}
+
+void ActuatorRecording::on_status(const isa_v1_Status& status, std::int64_t now_ns) {
+  status_ = status;
+  // The next row opens a file whose header states the new provenance.
+  if (file_ && !(file_status_ && same_provenance(*file_status_, status))) {
+    file_->close();
+    file_.reset();
+  }
+  if (!waiting_.empty()) write_waiting(now_ns);
+}
+
+void ActuatorRecording::on_telemetry(const isa_v1_Telemetry& sample, std::int64_t now_ns) {
+  if (file_ || status_) {
+    write(sample, now_ns);
+    return;
+  }
+  if (waiting_.empty()) waiting_since_ns_ = now_ns;
+  waiting_.push_back(sample);
+  if (waiting_.size() >= kMaxWaitingSamples) write_waiting(now_ns);
+}
+
+void ActuatorRecording::poll(std::int64_t now_ns) {
+  if (!waiting_.empty() && now_ns - waiting_since_ns_ >= options_.status_wait_ns)
+    write_waiting(now_ns);
+  if (file_) file_->flush_if_due(now_ns);
+}
+
+void ActuatorRecording::finish(std::int64_t now_ns) {
+  if (!waiting_.empty()) write_waiting(now_ns);
+  if (file_) file_->close();
+}
+
+ActuatorSummary ActuatorRecording::summary() const {
+  return {actuator_id_, status_ ? std::string(status_->actuator_name) : std::string(),
+          sequence_.stats(), files_};
+}
+
+void ActuatorRecording::open_next_file(std::int64_t now_ns) {
+  if (file_) file_->close();
+  char name[64];
+  std::snprintf(name, sizeof name, "actuator%u-%03u.csv", static_cast<unsigned>(actuator_id_),
+                next_file_index_);
+  const std::string path = options_.output_prefix + name;
+  file_ = std::make_unique<RecordingFile>(
+      path, header_block(actuator_id_, status_, options_.info, next_file_index_), options_.flush,
+      now_ns);
+  file_status_ = status_;
+  ++next_file_index_;
+  files_.push_back(path);
+}
+
+void ActuatorRecording::write_waiting(std::int64_t now_ns) {
+  for (const isa_v1_Telemetry& sample : waiting_) write(sample, now_ns);
+  waiting_.clear();
+}
+
+void ActuatorRecording::write(const isa_v1_Telemetry& sample, std::int64_t now_ns) {
+  const std::string_view row = format_row(sample, row_);
+  if (!file_ || rotation_due(row.size(), now_ns)) open_next_file(now_ns);
+  file_->append_row(row, now_ns);
+  sequence_.observe(sample.sequence_number);
+}
+
+bool ActuatorRecording::rotation_due(std::size_t row_bytes, std::int64_t now_ns) const {
+  if (file_->rows() == 0) return false;
+  const RotationPolicy& rotation = options_.rotation;
+  if (rotation.max_bytes > 0 && file_->size_bytes() + row_bytes > rotation.max_bytes) return true;
+  return rotation.max_duration_ns > 0 && now_ns - file_->opened_ns() >= rotation.max_duration_ns;
+}
+
+}  // namespace isa::record

@@ -1,0 +1,162 @@
+// isa-record: records the Telemetry of one, several or all actuators of a DDS domain to CSV,
+// with the provenance from their Status (client/record/README.md).
+#include <pthread.h>
+#include <signal.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <exception>
+#include <filesystem>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "dds_subscription.hpp"
+#include "isa/record/recorder.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+constexpr int kExitError = 1;
+// The longest wait on the waitset: the period of the status-wait, flush and duration checks.
+constexpr std::int64_t kPollInterval_ns = 100'000'000;
+
+std::int64_t now_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch())
+      .count();
+}
+
+std::string utc_now(const char* format) {
+  const std::time_t now = std::time(nullptr);
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  char text[64];
+  std::strftime(text, sizeof text, format, &utc);
+  return text;
+}
+
+// --output: a directory (existing, or ending in '/': created) gets files named
+// isa-record-<UTC start>-actuator<id>-<n>.csv; anything else is a prefix: <output>-actuator...
+std::string file_prefix(const std::string& output, const std::string& stamp) {
+  if (output.ends_with('/') || fs::is_directory(output)) {
+    fs::create_directories(output);
+    return (fs::path(output) / ("isa-record-" + stamp + "-")).string();
+  }
+  const fs::path parent = fs::path(output).parent_path();
+  if (!parent.empty()) fs::create_directories(parent);
+  return output + "-";
+}
+
+void print_summary(const std::vector<isa::record::ActuatorSummary>& summary,
+                   const std::set<std::uint32_t>& requested) {
+  std::set<std::uint32_t> unseen = requested;
+  for (const isa::record::ActuatorSummary& a : summary) {
+    unseen.erase(a.actuator_id);
+    std::printf(
+        "summary: actuator_id=%u name=%s samples=%llu lost=%llu gaps=%llu restarts=%llu "
+        "files=%zu\n",
+        a.actuator_id, a.actuator_name.empty() ? "unknown" : a.actuator_name.c_str(),
+        static_cast<unsigned long long>(a.sequence.samples),
+        static_cast<unsigned long long>(a.sequence.lost),
+        static_cast<unsigned long long>(a.sequence.gaps),
+        static_cast<unsigned long long>(a.sequence.restarts), a.files.size());
+    for (const std::string& file : a.files)
+      std::printf("file: actuator_id=%u path=%s\n", a.actuator_id, file.c_str());
+  }
+  for (const std::uint32_t id : unseen)
+    std::printf("summary: actuator_id=%u name=unknown samples=0 (no telemetry seen)\n", id);
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"isa-record: record the Telemetry of ISA actuators to CSV, with provenance"};
+  int domain = 0;
+  std::vector<std::uint32_t> actuator_ids;
+  std::string output = ".";
+  double duration_s = 0.0;
+  double rotate_mb = 0.0;
+  double rotate_s = 0.0;
+  bool quiet = false;
+  app.add_option("--domain", domain, "DDS domain id")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 232));
+  app.add_option("--actuator", actuator_ids,
+                 "actuator id to record (repeatable; default: all seen)");
+  app.add_option("--output", output,
+                 "directory (existing, or ending in '/') or file-name prefix of the CSV files")
+      ->capture_default_str();
+  app.add_option("--duration-s", duration_s, "how long to record [s] (0: until SIGINT/SIGTERM)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--rotate-mb", rotate_mb, "start a new file before one grows past this [MB]")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--rotate-s", rotate_s, "start a new file when one is this old [s]")
+      ->check(CLI::NonNegativeNumber);
+  app.add_flag("--quiet", quiet, "print nothing but errors (no start line, no summary)");
+  app.set_version_flag("--version", std::string("isa-record ") + ISA_VERSION);
+  CLI11_PARSE(app, argc, argv);
+
+  // Only the signal thread takes SIGINT/SIGTERM (Cyclone's threads inherit this mask).
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+
+  const std::set<std::uint32_t> requested(actuator_ids.begin(), actuator_ids.end());
+  try {
+    isa::record::RecordingOptions options;
+    options.output_prefix = file_prefix(output, utc_now("%Y%m%dT%H%M%SZ"));
+    options.rotation.max_bytes = static_cast<std::uint64_t>(rotate_mb * 1e6);
+    options.rotation.max_duration_ns = static_cast<std::int64_t>(rotate_s * 1e9);
+    options.info.recorder_version =
+        std::string("isa-record ") + ISA_VERSION + " (git " + ISA_GIT_REVISION + ")";
+    options.info.start_time_utc = utc_now("%Y-%m-%dT%H:%M:%SZ");
+    isa::record::Recorder recorder(options, requested);
+    isa::record::DdsSubscription subscription(domain);
+
+    std::thread signal_thread([&subscription, signals] {
+      int received = 0;
+      sigwait(&signals, &received);
+      subscription.stop();
+    });
+    if (!quiet)
+      std::fprintf(stderr, "isa-record: domain %d, %s, files %s*.csv\n", domain,
+                   requested.empty() ? "all actuators" : "selected actuators",
+                   options.output_prefix.c_str());
+
+    const std::int64_t start_ns = now_ns();
+    const std::int64_t end_ns =
+        duration_s > 0 ? start_ns + static_cast<std::int64_t>(duration_s * 1e9) : INT64_MAX;
+    // Status first in each batch, so the provenance of new actuators is known when their
+    // telemetry is written.
+    auto take_batch = [&] {
+      subscription.take_status(
+          [&](const isa_v1_Status& status) { recorder.on_status(status, now_ns()); });
+      subscription.take_telemetry(
+          [&](const isa_v1_Telemetry& sample) { recorder.on_telemetry(sample, now_ns()); });
+      recorder.poll(now_ns());
+    };
+    for (std::int64_t now = start_ns; !subscription.stopped() && now < end_ns; now = now_ns()) {
+      subscription.wait(std::min(kPollInterval_ns, end_ns - now));
+      take_batch();
+    }
+    take_batch();  // what arrived with the stop
+    recorder.finish(now_ns());
+
+    // Wake the signal thread if no signal came (the duration ended).
+    if (!subscription.stopped()) pthread_kill(signal_thread.native_handle(), SIGTERM);
+    signal_thread.join();
+    if (!quiet) print_summary(recorder.summary(), requested);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "isa-record: %s\n", e.what());
+    return kExitError;
+  }
+  return 0;
+}
