@@ -77,6 +77,26 @@ TEST(DemandShaper, SwitchingMidMotionContinuesFromTheDemand) {
   EXPECT_NEAR(shaper.output().position_m, 0.08, 1e-4);
 }
 
+TEST(DemandShaper, ResetToAMovingDemandContinuesFromIt) {
+  // Taking over a demand produced elsewhere (a motion command) mid-move: each shaper starts
+  // at its position and derivatives, so the first period moves on as they say.
+  const NominalModel model(plant::default_plant_params());
+  const plant::SensorFrame frame = nominal_frame();
+  const Demand moving{0.05, 0.2, 3.0, 100.0};
+  for (const DemandSource source :
+       {DemandSource::kLinearFilter, DemandSource::kConstrainedTrajectory}) {
+    DemandShaper shaper(model, {}, source);
+    shaper.reset(moving);
+    EXPECT_EQ(shaper.output().velocity_m_s, moving.velocity_m_s);
+    const Demand& d = shaper.step(0.07, frame, kTick);
+    const double predicted = moving.position_m + moving.velocity_m_s * kTick +
+                             moving.acceleration_m_s2 * kTick * kTick / 2;
+    EXPECT_NEAR(d.position_m, predicted, 1e-9) << static_cast<int>(source);
+    EXPECT_NEAR(d.velocity_m_s, moving.velocity_m_s + moving.acceleration_m_s2 * kTick, 1e-4)
+        << static_cast<int>(source);
+  }
+}
+
 TEST(DemandShaper, BadInputHoldsTheLastSetpoint) {
   const NominalModel model(plant::default_plant_params());
   DemandShaper shaper(model, {}, DemandSource::kRaw);

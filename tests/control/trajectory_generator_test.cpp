@@ -392,6 +392,40 @@ TEST(ConstrainedTrajectoryGenerator, RejectionNamesFieldValueAndRange) {
   EXPECT_THROW(ConstrainedTrajectoryGenerator(model, p), config::ConfigError);
 }
 
+TEST(ConstrainedTrajectoryGenerator, LimitCapsBoundAMoveBelowTheConfiguredLimits) {
+  const NominalModel model(plant::default_plant_params());
+  ConstrainedTrajectoryGenerator gen(model, {});
+  gen.reset(0.01);
+  gen.set_limit_caps({0.1, 5.0, 500.0});
+  const MotionLimits capped = gen.limits(0.0, 200e5, 1e5);
+  EXPECT_EQ(capped.max_velocity_m_s, 0.1);
+  EXPECT_EQ(capped.min_velocity_m_s, -0.1);
+  EXPECT_EQ(capped.max_acceleration_m_s2, 5.0);
+  EXPECT_EQ(capped.min_acceleration_m_s2, -5.0);
+  EXPECT_EQ(capped.jerk_m_s3, 500.0);
+  double peak_v = 0.0, peak_a = 0.0, peak_j = 0.0;
+  int k = 0;
+  for (; k < 20000 && std::abs(gen.output().demand.position_m - 0.08) > 1e-6; ++k) {
+    const Demand& d = gen.step(0.08, 200e5, 1e5, kTick).demand;
+    peak_v = std::max(peak_v, std::abs(d.velocity_m_s));
+    peak_a = std::max(peak_a, std::abs(d.acceleration_m_s2));
+    peak_j = std::max(peak_j, std::abs(d.jerk_m_s3));
+  }
+  EXPECT_LT(k, 20000);
+  EXPECT_LE(peak_v, 0.1 * (1 + 1e-3));
+  EXPECT_GT(peak_v, 0.099);  // the cap is reached, not undershot
+  EXPECT_LE(peak_a, 5.0 * (1 + 1e-2));
+  EXPECT_LE(peak_j, 500.0 * (1 + 1e-2));  // the filter sees the position held per sub-step
+  // 70 mm at 0.1 m/s: at least 0.7 s; uncapped it takes ~0.2 s.
+  EXPECT_GT(k * kTick, 0.7);
+  // Caps above the configured limits change nothing; 0 restores them.
+  gen.set_limit_caps({10.0, 1e4, 1e6});
+  EXPECT_EQ(gen.limits(0.0, 200e5, 1e5),
+            ConstrainedTrajectoryGenerator(model, {}).limits(0.0, 200e5, 1e5));
+  gen.set_limit_caps({});
+  EXPECT_EQ(gen.limits(0.0, 200e5, 1e5).max_velocity_m_s, 0.45);
+}
+
 TEST(ConstrainedTrajectoryGenerator, StepAllocatesNothing) {
   const NominalModel model(plant::default_plant_params());
   ConstrainedTrajectoryGenerator gen(model, {});

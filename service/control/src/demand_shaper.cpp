@@ -26,9 +26,9 @@ DemandShaper::DemandShaper(const NominalModel& model, const Params& params, Dema
   reset(0.0);
 }
 
-void DemandShaper::reset(double position_m) {
-  raw_m_ = position_m;
-  output_ = Demand{position_m, 0.0, 0.0, 0.0};
+void DemandShaper::reset(const Demand& state) {
+  raw_m_ = state.position_m;
+  output_ = state;
   linear_filter_.reset(output_);
   trajectory_.reset(output_);
 }

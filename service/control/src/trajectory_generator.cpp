@@ -12,6 +12,10 @@ double sgn(double x) {
 double square(double x) {
   return x * x;
 }
+// A cap of 0 (or non-positive) leaves the configured limit.
+double capped(double limit, double cap) {
+  return cap > 0.0 ? std::min(limit, cap) : limit;
+}
 
 // 8. Exact integration over h with u held; the result's jerk is u.
 Demand integrate(const Demand& s, double u, double h) {
@@ -182,6 +186,10 @@ ConstrainedTrajectoryGenerator::ConstrainedTrajectoryGenerator(const NominalMode
   reset(0.0);
 }
 
+double ConstrainedTrajectoryGenerator::jerk_limit_m_s3() const {
+  return capped(params_.jerk_limit_m_s3, caps_.jerk_m_s3);
+}
+
 MotionLimits ConstrainedTrajectoryGenerator::limits(double v, double ps, double pr) const {
   const plant::FluidParams& nominal = model_->params().fluid;
   if (!std::isfinite(ps)) ps = nominal.supply_pressure_Pa;
@@ -208,11 +216,12 @@ MotionLimits ConstrainedTrajectoryGenerator::limits(double v, double ps, double 
   const double floor = params_.acceleration_floor_m_s2;
   const double cap = params_.acceleration_cap_m_s2;
   MotionLimits out;
-  out.max_velocity_m_s = params_.velocity_limit_m_s;
-  out.min_velocity_m_s = -params_.velocity_limit_m_s;
-  out.max_acceleration_m_s2 = std::clamp(a_max, floor, cap);
-  out.min_acceleration_m_s2 = std::clamp(a_min, -cap, -floor);
-  out.jerk_m_s3 = params_.jerk_limit_m_s3;
+  const double velocity = capped(params_.velocity_limit_m_s, caps_.velocity_m_s);
+  out.max_velocity_m_s = velocity;
+  out.min_velocity_m_s = -velocity;
+  out.max_acceleration_m_s2 = capped(std::clamp(a_max, floor, cap), caps_.acceleration_m_s2);
+  out.min_acceleration_m_s2 = -capped(-std::clamp(a_min, -cap, -floor), caps_.acceleration_m_s2);
+  out.jerk_m_s3 = jerk_limit_m_s3();
   return out;
 }
 
@@ -228,7 +237,7 @@ const ConstrainedTrajectoryGenerator::Output& ConstrainedTrajectoryGenerator::st
     const Demand& s = generator_.state();
     const double settling_velocity = s.velocity_m_s + s.acceleration_m_s2 *
                                                           std::abs(s.acceleration_m_s2) /
-                                                          (2.0 * params_.jerk_limit_m_s3);
+                                                          (2.0 * jerk_limit_m_s3());
     output_.limits = limits(settling_velocity, ps, pr);
     const Demand& g = generator_.substep(output_.target_m, output_.limits, h);
     filter_.step(g.position_m, h);

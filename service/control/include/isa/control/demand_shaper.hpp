@@ -48,7 +48,10 @@ class DemandShaper {
   // frame's supply and return pressures (trajectory acceleration limits).
   const Demand& step(double raw_demand_m, const plant::SensorFrame& frame, double dt_s);
   // RT-safe. Everything at rest at `position_m` (e.g. entering HOLD).
-  void reset(double position_m);
+  void reset(double position_m) { reset(Demand{position_m, 0.0, 0.0, 0.0}); }
+  // RT-safe. Every shaper continues from `state` (position and derivatives up to jerk), e.g.
+  // taking over from a demand produced elsewhere; the raw demand becomes its position.
+  void reset(const Demand& state);
 
   DemandSource source() const { return active_; }
   const Demand& output() const { return output_; }

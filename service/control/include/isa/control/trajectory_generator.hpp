@@ -148,6 +148,15 @@ class ConstrainedTrajectoryGenerator {
     void validate() const;
   };
 
+  // Per-move caps below the configured limits (e.g. a motion command's own limits, or a
+  // stop's deceleration); 0 leaves that limit as configured. Magnitudes, applied to both
+  // directions; a cap above the configured limit has no effect.
+  struct LimitCaps {
+    double velocity_m_s = 0.0;
+    double acceleration_m_s2 = 0.0;
+    double jerk_m_s3 = 0.0;
+  };
+
   struct Output {
     Demand demand;          // after the series filter: what the controller follows
     Demand generator;       // the triple integrator, before the filter
@@ -159,7 +168,7 @@ class ConstrainedTrajectoryGenerator {
   // rest at 0.
   ConstrainedTrajectoryGenerator(const NominalModel& model, const Params& params);
 
-  // Table 6 / Eq. 42-46 limits at generator velocity `velocity_m_s`. RT-safe.
+  // Table 6 / Eq. 42-46 limits at generator velocity `velocity_m_s`, within the caps. RT-safe.
   MotionLimits limits(double velocity_m_s, double supply_pressure_Pa,
                       double return_pressure_Pa) const;
   // RT-safe. One control period towards `target_m` with the measured pressures.
@@ -170,16 +179,22 @@ class ConstrainedTrajectoryGenerator {
   // it without a jump; the target becomes its position.
   void reset(const Demand& state);
   void reset(double position_m) { reset(Demand{position_m, 0.0, 0.0, 0.0}); }
+  // RT-safe. Takes effect at the next step(); kept across reset().
+  void set_limit_caps(const LimitCaps& caps) { caps_ = caps; }
 
   const Output& output() const { return output_; }
   const Params& params() const { return params_; }
+  const LimitCaps& limit_caps() const { return caps_; }
 
  private:
+  double jerk_limit_m_s3() const;
+
   const NominalModel* model_;
   Params params_;
   double full_area_d_m2_, full_area_c_m2_, full_area_b_m2_, full_area_a_m2_;
   ZanasiMorselliGenerator generator_;
   LinearDemandFilter filter_;
+  LimitCaps caps_;
   Output output_;
 };
 
