@@ -5,6 +5,7 @@ add_executable(isa_record_tests
   telemetry_csv_test.cpp
   sequence_tracker_test.cpp
   recorder_test.cpp
+  record_process_test.cpp
   ../control/allocation_counter.cpp)
 target_link_libraries(isa_record_tests PRIVATE isa_record_core isa_idl_test_support
                       GTest::gtest_main)
