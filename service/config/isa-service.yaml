@@ -12,7 +12,10 @@ rt:
   priority: 80                    # SCHED_FIFO priority (0: none); warn and carry on if refused
   cpu: -1                         # pin the RT thread to this CPU (-1: no pinning)
   lock_memory: true               # mlockall; warn and carry on if refused
-  max_consecutive_late_cycles: 10 # this many late wake-ups in a row: rt_overrun fault
+  max_consecutive_late_cycles: 0  # late wake-ups in a row that make an rt_overrun fault; 0: off.
+                                  # Off here: with catch_up the simulated plant keeps exact time, so
+                                  # a loaded host delays the loop but does not harm the control.
+                                  # A hardware backend wants it on (e.g. 10).
   late_policy: catch_up           # catch_up (plant time exact) | skip (one longer step)
 
 actuators:
@@ -46,3 +49,14 @@ actuators:
       stop_deceleration_m_s2: 2.0         # HOLD command, setpoint timeout
       quick_stop_deceleration_m_s2: 20.0  # QUICK_STOP command
       retract_spool_fraction: 0.05        # retract safe state: spool opening / spool range
+      sensor_implausible_time_s: 0.01     # a reading beyond its sensor's range this long
+                                          # (0: at once): that sensor's fault
+      sensor_stuck_time_s: 0.05           # a reading bit-identical this long while the valve
+                                          # is driven (0: off): that sensor's fault
+      sensor_stuck_excitation_fraction: 0.05  # "driven": the spool command moved by this
+                                          # fraction of the spool range since the reading
+                                          # last changed, supply pressure up
+      position_stale_time_s: 0.005        # no new encoder sample this long (0: off; at least
+                                          # two encoder periods): position_sensor fault
+      hard_stroke_margin_m: 0.002         # estimated position this far outside [0, stroke]:
+                                          # hard_stroke_limit fault

@@ -184,6 +184,84 @@ TEST(ServiceConfig, EveryProblemIsReportedAtOnce) {
   }
 }
 
+TEST(ServiceConfig, SupervisionFieldsLoadAndAreRangeChecked) {
+  const Supervision& s = load_service_config(kSamplePath).actuators.at(0).supervision;
+  EXPECT_EQ(s.sensor_implausible_time_s, 0.01);
+  EXPECT_EQ(s.sensor_stuck_time_s, 0.05);
+  EXPECT_EQ(s.sensor_stuck_excitation_fraction, 0.05);
+  EXPECT_EQ(s.position_stale_time_s, 0.005);
+  EXPECT_EQ(s.hard_stroke_margin_m, 0.002);
+  EXPECT_PROBLEM(edited("sensor_implausible_time_s: 0.01", "sensor_implausible_time_s: -0.01"),
+                 "actuators[0]: supervision.sensor_implausible_time_s = -0.01 is outside the "
+                 "allowed range [0, 10]");
+  EXPECT_PROBLEM(edited("sensor_stuck_time_s: 0.05", "sensor_stuck_time_s: 11"),
+                 "supervision.sensor_stuck_time_s = 11 is outside the allowed range [0, 10]");
+  EXPECT_PROBLEM(
+      edited("sensor_stuck_excitation_fraction: 0.05", "sensor_stuck_excitation_fraction: 0"),
+      "supervision.sensor_stuck_excitation_fraction = 0 is outside the allowed range [0.001, 2]");
+  EXPECT_PROBLEM(edited("position_stale_time_s: 0.005", "position_stale_time_s: .nan"),
+                 "supervision.position_stale_time_s = .nan is not finite");
+  EXPECT_PROBLEM(edited("hard_stroke_margin_m: 0.002", "hard_stroke_margin_m: 0.5"),
+                 "supervision.hard_stroke_margin_m = 0.5 is outside the allowed range [0, 0.1]");
+  EXPECT_PROBLEM(edited("      hard_stroke_margin_m: 0.002", ""),
+                 "supervision.hard_stroke_margin_m is missing (expected a number in [0, 0.1])");
+}
+
+TEST(ServiceConfig, StaleTimeIsOffOrAtLeastTwoEncoderSamples) {
+  EXPECT_PROBLEM(edited("position_stale_time_s: 0.005", "position_stale_time_s: 0.0015"),
+                 "actuators[0].supervision.position_stale_time_s = 0.0015 must be 0 (off) or at "
+                 "least two encoder sample periods, 2 / sensors.position_rate_hz = 0.002 s");
+  EXPECT_EQ(problems_of(edited("position_stale_time_s: 0.005", "position_stale_time_s: 0")), "");
+  EXPECT_EQ(problems_of(edited("position_stale_time_s: 0.005", "position_stale_time_s: 0.002")),
+            "");
+}
+
+TEST(ServiceConfig, WrongStructureNamesTheKeyAndWhatWasExpected) {
+  // A map where the list of actuators belongs.
+  EXPECT_PROBLEM(edited("actuators:\n  - id: 1", "actuators:\n    id: 1"),
+                 "test.yaml: actuators must be a list of actuators (entries starting with '- '), "
+                 "not a map");
+  EXPECT_PROBLEM(edited("actuators:\n", "actuators: 5\nunused:\n"),
+                 "actuators must be a list of actuators (entries starting with '- '), not a "
+                 "single value");
+  // A single value or a list where a section belongs.
+  EXPECT_PROBLEM(edited("rt:\n", "rt: 5\nunused:\n"), "test.yaml: rt must be a section");
+  EXPECT_PROBLEM(edited("    supervision:\n", "    supervision: [1]\n    unused:\n"),
+                 "actuators[0]: supervision must be a section (a map of keys)");
+  EXPECT_PROBLEM(edited("    tuning:\n", "    tuning: 3\n    unused:\n"),
+                 "actuators[0]: tuning must be a section (a map of keys)");
+  EXPECT_PROBLEM("actuators:\n  - 5\n", "actuators[0] must be a map of keys, not a single value");
+  EXPECT_PROBLEM(edited("    name: rig", "    name: [rig]"),
+                 "actuators[0].name must be a text, not a list");
+  EXPECT_PROBLEM(edited("    safe_state: hold", "    safe_state: {a: 1}"),
+                 "actuators[0].safe_state = '<a map>' is not one of: hold, null, retract");
+  // Whole sections missing (yaml-cpp used to throw a raw "invalid node" here).
+  EXPECT_PROBLEM("actuators:\n  - 5\n", "dds is missing (expected a section)");
+  EXPECT_PROBLEM("actuators:\n  - 5\n", "rt is missing (expected a section)");
+  std::string no_tuning = sample_text();
+  const auto from = no_tuning.find("    tuning:");
+  no_tuning.erase(from, no_tuning.find("    soft_limits:") - from);
+  EXPECT_PROBLEM(no_tuning, "actuators[0]: tuning is missing (expected a section)");
+}
+
+TEST(ServiceConfig, WrongStructureInAFileIsAConfigError) {
+  const std::string path = ::testing::TempDir() + "isa-service-wrong-structure.yaml";
+  {
+    std::ofstream file(path);
+    file << "dds: 7\nactuators:\n  rig: 1\n";
+  }
+  try {
+    load_service_config(path);
+    FAIL() << "no error";
+  } catch (const config::ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(path + ": dds must be a section (a map of keys)"), std::string::npos)
+        << what;
+    EXPECT_NE(what.find(path + ": actuators must be a list of actuators"), std::string::npos)
+        << what;
+  }
+}
+
 TEST(ServiceConfig, BrokenFilesAreErrors) {
   EXPECT_PROBLEM("dds: [1, 2\n", "test.yaml: not valid YAML");
   EXPECT_PROBLEM("- 1\n- 2\n", "expected a map of sections at the top level");

@@ -77,16 +77,38 @@ YAML::Node without(const YAML::Node& map, std::initializer_list<const char*> key
   return out;
 }
 
+// The value under `key`, or an undefined node when `map` is not a map or has no such key:
+// yaml-cpp throws a raw "invalid node" when asked the type of a missing key of a const map.
+YAML::Node child(const YAML::Node& map, const char* key) {
+  if (!map.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
+  const YAML::Node node = map[key];
+  return node.IsDefined() ? node : YAML::Node(YAML::NodeType::Undefined);
+}
+
+// What a node is, for messages that say what was found instead of what was expected.
+const char* kind_of(const YAML::Node& node) {
+  switch (node.Type()) {
+    case YAML::NodeType::Map:
+      return "a map";
+    case YAML::NodeType::Sequence:
+      return "a list";
+    case YAML::NodeType::Scalar:
+      return "a single value";
+    default:
+      return "an empty value";
+  }
+}
+
 // A required plain string.
 bool text(const YAML::Node& map, const char* key, const std::string& where, Problems& problems,
           std::string& out) {
-  const YAML::Node node = map.IsMap() ? map[key] : YAML::Node();
+  const YAML::Node node = child(map, key);
   if (!node.IsDefined() || node.IsNull()) {
     problems.add(where + key + " is missing (expected a text)");
     return false;
   }
   if (!node.IsScalar()) {
-    problems.add(where + key + " must be a text");
+    problems.add(where + key + " must be a text, not " + kind_of(node));
     return false;
   }
   out = node.Scalar();
@@ -99,12 +121,13 @@ void word(const YAML::Node& map, const char* key, const std::string& where,
           const std::array<Word<E>, N>& words, Problems& problems, E& out) {
   std::string allowed;
   for (const auto& w : words) allowed += (allowed.empty() ? "" : ", ") + std::string(w.word);
-  const YAML::Node node = map.IsMap() ? map[key] : YAML::Node();
+  const YAML::Node node = child(map, key);
   if (!node.IsDefined() || node.IsNull()) {
     problems.add(where + key + " is missing (expected one of: " + allowed + ")");
     return;
   }
-  const std::string value = node.IsScalar() ? node.Scalar() : "<not a word>";
+  const std::string value =
+      node.IsScalar() ? node.Scalar() : std::string("<") + kind_of(node) + ">";
   for (const auto& w : words) {
     if (value == w.word) {
       out = w.value;
@@ -157,7 +180,8 @@ ActuatorConfig load_actuator(const YAML::Node& node, std::size_t index, const st
   const std::string where = "actuators[" + std::to_string(index) + "].";
   ActuatorConfig a;
   if (!node.IsMap()) {
-    problems.add("actuators[" + std::to_string(index) + "] must be a map of keys");
+    problems.add("actuators[" + std::to_string(index) + "] must be a map of keys, not " +
+                 kind_of(node));
     return a;
   }
   // Words and texts here; numbers, flags and unknown keys by the YamlLoader.
@@ -167,7 +191,7 @@ ActuatorConfig load_actuator(const YAML::Node& node, std::size_t index, const st
   }
   word(node, "backend", where, kBackendWords, problems, a.backend);
   word(node, "safe_state", where, kSafeStateWords, problems, a.safe_state);
-  const YAML::Node tuning = node["tuning"];
+  const YAML::Node tuning = child(node, "tuning");
   if (tuning.IsMap()) {
     word(tuning, "controller", where + "tuning.", kControllerWords, problems, a.tuning.controller);
     word(tuning, "demand_source", where + "tuning.", kDemandSourceWords, problems,
@@ -212,6 +236,16 @@ ActuatorConfig load_actuator(const YAML::Node& node, std::size_t index, const st
                  " must be below fluid.supply_pressure_Pa = " +
                  format_number(a.plant.fluid.supply_pressure_Pa) + " in " + a.plant_parameter_file);
   }
+  // A stale time shorter than two encoder samples would trip between healthy samples (or on
+  // one late cycle).
+  const double stale_s = a.supervision.position_stale_time_s;
+  if (plant_loaded && stale_s != 0.0 && stale_s < 2.0 / a.plant.sensors.position_rate_hz) {
+    problems.add(where + "supervision.position_stale_time_s = " + format_number(stale_s) +
+                 " must be 0 (off) or at least two encoder sample periods, 2 / "
+                 "sensors.position_rate_hz = " +
+                 format_number(2.0 / a.plant.sensors.position_rate_hz) + " s in " +
+                 a.plant_parameter_file);
+  }
   if (a.supervision.quick_stop_deceleration_m_s2 < a.supervision.stop_deceleration_m_s2) {
     problems.add(where + "supervision.quick_stop_deceleration_m_s2 = " +
                  format_number(a.supervision.quick_stop_deceleration_m_s2) + " must not be below " +
@@ -233,7 +267,7 @@ void RtOptions::describe(FieldVisitor& v) {
   v.integer("priority", priority, {0.0, 99.0});
   v.integer("cpu", cpu, {-1.0, 1023.0});
   v.flag("lock_memory", lock_memory);
-  v.integer("max_consecutive_late_cycles", max_consecutive_late_cycles, {1.0, 1e6});
+  v.integer("max_consecutive_late_cycles", max_consecutive_late_cycles, {0.0, 1e6});
 }
 
 void SoftLimits::describe(FieldVisitor& v) {
@@ -250,6 +284,11 @@ void Supervision::describe(FieldVisitor& v) {
   v.number("stop_deceleration_m_s2", stop_deceleration_m_s2, {1e-3, 1e4});
   v.number("quick_stop_deceleration_m_s2", quick_stop_deceleration_m_s2, {1e-3, 1e4});
   v.number("retract_spool_fraction", retract_spool_fraction, {0.0, 1.0});
+  v.number("sensor_implausible_time_s", sensor_implausible_time_s, {0.0, 10.0});
+  v.number("sensor_stuck_time_s", sensor_stuck_time_s, {0.0, 10.0});
+  v.number("sensor_stuck_excitation_fraction", sensor_stuck_excitation_fraction, {1e-3, 2.0});
+  v.number("position_stale_time_s", position_stale_time_s, {0.0, 10.0});
+  v.number("hard_stroke_margin_m", hard_stroke_margin_m, {0.0, 0.1});
 }
 
 namespace {
@@ -259,11 +298,11 @@ ServiceConfig parse(const YAML::Node& root, const std::string& origin,
   Problems problems(origin);
   ServiceConfig c;
   if (!root.IsMap()) {
-    problems.add("expected a map of sections at the top level");
+    problems.add(std::string("expected a map of sections at the top level, not ") + kind_of(root));
     problems.throw_if_any();
   }
 
-  const YAML::Node rt = root["rt"];
+  const YAML::Node rt = child(root, "rt");
   if (rt.IsMap()) word(rt, "late_policy", "rt.", kLatePolicyWords, problems, c.rt.late_policy);
   YAML::Node numbers = without(root, {"actuators"});
   if (rt.IsMap()) numbers["rt"] = without(rt, {"late_policy"});
@@ -272,10 +311,14 @@ ServiceConfig parse(const YAML::Node& root, const std::string& origin,
     section(v, "rt", [&] { c.rt.describe(v); });
   });
 
-  const YAML::Node actuators = root["actuators"];
+  const YAML::Node actuators = child(root, "actuators");
   if (!actuators.IsDefined() || actuators.IsNull()) {
     problems.add("actuators is missing (expected a list of actuators)");
-  } else if (!actuators.IsSequence() || actuators.size() == 0) {
+  } else if (!actuators.IsSequence()) {
+    problems.add(std::string("actuators must be a list of actuators (entries starting with '- '), "
+                             "not ") +
+                 kind_of(actuators));
+  } else if (actuators.size() == 0) {
     problems.add("actuators must be a non-empty list of actuators");
   } else {
     std::set<std::uint32_t> ids;

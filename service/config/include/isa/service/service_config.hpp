@@ -55,7 +55,7 @@ struct RtOptions {
   int priority = 80;                     // SCHED_FIFO priority; 0: do not ask for SCHED_FIFO
   int cpu = -1;                          // CPU to pin the RT thread to; -1: no pinning
   bool lock_memory = true;               // mlockall (warn and carry on where not permitted)
-  int max_consecutive_late_cycles = 10;  // this many late wake-ups in a row: rt_overrun fault
+  int max_consecutive_late_cycles = 10;  // this many late wake-ups in a row: rt_overrun; 0: off
   LatePolicy late_policy = LatePolicy::kCatchUp;
 
   void describe(config::FieldVisitor& visitor);  // the numbers and flags (not late_policy)
@@ -79,6 +79,17 @@ struct Supervision {
   double stop_deceleration_m_s2 = 2.0;         // HOLD command and setpoint timeout
   double quick_stop_deceleration_m_s2 = 20.0;  // QUICK_STOP command
   double retract_spool_fraction = 0.05;        // retract safe state: spool opening / range
+  // Sensor checks (isa/supervision/fault_monitor.hpp says how each behaves):
+  double sensor_implausible_time_s = 0.01;  // a reading beyond its sensor's range this long
+                                            // (0: at once): that channel's sensor fault
+  double sensor_stuck_time_s = 0.05;        // a reading bit-identical this long while the
+                                            // valve is driven (0: off): sensor fault
+  // "Driven": the spool command has moved by this fraction of the spool range since the
+  // reading last changed, with the supply pressure up.
+  double sensor_stuck_excitation_fraction = 0.05;
+  double position_stale_time_s = 0.005;  // no new encoder sample this long (0: off); at least
+                                         // two encoder periods
+  double hard_stroke_margin_m = 0.002;   // estimate this far outside [0, stroke]: fault
 
   void describe(config::FieldVisitor& visitor);
 };

@@ -1,0 +1,28 @@
+// A short human-readable text in a fixed buffer, built without allocating (std::to_chars),
+// for the reason of a fault found in the real-time loop. RT-safe. Text beyond the capacity
+// is cut off.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <string_view>
+
+namespace isa::supervision {
+
+class ReasonText {
+ public:
+  static constexpr std::size_t kCapacity = 96;  // a line of a log or a Status reason
+
+  ReasonText& operator<<(std::string_view text);
+  // `value` with up to 4 significant digits ("5.3", "0.002", "1.2e+05").
+  ReasonText& operator<<(double value);
+
+  void clear() { length_ = 0; }
+  std::string_view view() const { return {buffer_.data(), length_}; }
+
+ private:
+  std::array<char, kCapacity> buffer_{};
+  std::size_t length_ = 0;
+};
+
+}  // namespace isa::supervision

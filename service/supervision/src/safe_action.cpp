@@ -1,0 +1,23 @@
+#include "isa/supervision/safe_action.hpp"
+
+namespace isa::supervision {
+
+SafeAction safe_action(service::SafeState configured, service::FaultSet faults) {
+  switch (configured) {
+    case service::SafeState::kHold:
+      return (faults & kLoopUnusableFaults) != 0 ? SafeAction::kNullSpool
+                                                 : SafeAction::kHoldPosition;
+    case service::SafeState::kRetract:
+      return SafeAction::kRetract;
+    case service::SafeState::kNull:
+      break;
+  }
+  return SafeAction::kNullSpool;
+}
+
+double retract_spool_command_m(const service::Supervision& limits,
+                               const plant::ServovalveParams& valve) {
+  return -limits.retract_spool_fraction * valve.spool_range_m;
+}
+
+}  // namespace isa::supervision

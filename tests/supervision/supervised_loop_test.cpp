@@ -1,0 +1,194 @@
+// The monitor beside the real loop, as the service runs it: the simulated plant with
+// plant/config/isa-plant.yaml (its Table 4 sensors, with their seeded noise and as shipped,
+// without), the state estimator, the demand shaper and the SMC. Holding still for 60 s and
+// stepping raises no fault at all; faults injected into the frame (or the estimate) each trip
+// exactly their bit, in their configured time.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <functional>
+#include <numbers>
+#include <string>
+
+#include "isa/control/demand_shaper.hpp"
+#include "isa/control/nominal_model.hpp"
+#include "isa/control/sliding_mode_controller.hpp"
+#include "isa/control/state_estimator.hpp"
+#include "isa/plant/parameter_file.hpp"
+#include "isa/plant/simulated_plant.hpp"
+#include "isa/supervision/fault_monitor.hpp"
+
+namespace isa::supervision {
+namespace {
+
+using service::bit;
+using service::Fault;
+using service::FaultSet;
+
+plant::PlantParams shipped_plant(bool noise) {
+  plant::PlantParams p = plant::load_plant_params(ISA_SOURCE_DIR "/plant/config/isa-plant.yaml");
+  p.sensors.noise_enabled = noise;
+  return p;
+}
+
+// What a fault injection may edit in a cycle, given the time since it started (< 0: not yet).
+struct Injection {
+  std::function<void(plant::SensorFrame&, double)> frame;
+  std::function<void(control::StateEstimate&, double)> estimate;
+  double start_s = 1e9;
+};
+
+class SupervisedLoop {
+ public:
+  SupervisedLoop(const plant::PlantParams& params, double start_m)
+      : plant_(params, start_m),
+        model_(plant::default_plant_params()),
+        estimator_(model_, control::StateEstimator::Params{}),
+        smc_(model_, control::SmcTuning{}),
+        shaper_(model_, control::DemandShaper::Params{},
+                control::DemandSource::kConstrainedTrajectory),
+        monitor_(service::Supervision{}, params, plant_.control_period_s()) {
+    shaper_.reset(plant_.sensor_frame().piston_position_m);
+  }
+
+  // One cycle towards `target_m`; returns the faults present.
+  FaultSet step(double target_m, const Injection& injection = {}) {
+    const double dt = plant_.control_period_s();
+    const double since_s = plant_.time_s() - injection.start_s;
+    plant::SensorFrame frame = plant_.sensor_frame();
+    if (since_s >= 0.0 && injection.frame) injection.frame(frame, since_s);
+    control::StateEstimate estimate = estimator_.step(frame, dt);
+    if (since_s >= 0.0 && injection.estimate) injection.estimate(estimate, since_s);
+    const control::Demand& demand = shaper_.step(target_m, frame, dt);
+    const double command = smc_.step(frame, estimate, demand, dt).spool_demand_m;
+    const FaultSet faults = monitor_.step(frame, estimate, demand, command, true, dt);
+    plant_.apply_valve_command(command);
+    plant_.advance();
+    return faults;
+  }
+
+  double time_s() const { return plant_.time_s(); }
+  const FaultMonitor& monitor() const { return monitor_; }
+
+ private:
+  plant::SimulatedPlant plant_;
+  control::NominalModel model_;
+  control::StateEstimator estimator_;
+  control::SlidingModeController smc_;
+  control::DemandShaper shaper_;
+  FaultMonitor monitor_;
+};
+
+// Hold at 50 mm for 60 s, then steps of 10..50 mm every 0.5 s: the faults seen (0: none).
+FaultSet hold_and_step(bool noise, std::string& reason) {
+  SupervisedLoop loop(shipped_plant(noise), 0.05);
+  FaultSet seen = 0;
+  while (loop.time_s() < 60.0) seen |= loop.step(0.05);
+  for (const double target : {0.06, 0.03, 0.08, 0.07, 0.02, 0.05}) {
+    const double until = loop.time_s() + 0.5;
+    while (loop.time_s() < until) seen |= loop.step(target);
+  }
+  reason = std::string(loop.monitor().first_fault_reason());
+  return seen;
+}
+
+TEST(SupervisedLoop, Holding60sAndSteppingWithTable4NoiseRaisesNoFault) {
+  std::string reason;
+  EXPECT_EQ(hold_and_step(true, reason), 0u) << reason;
+}
+
+TEST(SupervisedLoop, Holding60sAndSteppingWithoutNoiseAsShippedRaisesNoFault) {
+  std::string reason;
+  EXPECT_EQ(hold_and_step(false, reason), 0u) << reason;
+}
+
+// From 0.2 s at `start_m`, a 2 mm 5 Hz sine (the valve busy) or a hold; the injection starts
+// at 0.3 s. Returns the time from the injection to the first fault and checks the fault set.
+double time_to_fault(const Injection& injection, FaultSet expected, bool sine = true,
+                     double start_m = 0.05) {
+  SupervisedLoop loop(shipped_plant(true), start_m);
+  Injection timed = injection;
+  timed.start_s = 0.3;
+  while (loop.time_s() < 0.5) {
+    const double t = loop.time_s();
+    const double target =
+        start_m +
+        (sine && t > 0.2 ? 0.002 * std::sin(2.0 * std::numbers::pi * 5.0 * (t - 0.2)) : 0.0);
+    const FaultSet faults = loop.step(target, timed);
+    if (faults != 0) {
+      EXPECT_EQ(faults, expected) << loop.monitor().first_fault_reason();
+      EXPECT_GE(t, timed.start_s) << "before the injection: "
+                                  << loop.monitor().first_fault_reason();
+      std::cout << "  " << loop.monitor().first_fault_reason() << "\n";
+      return t - timed.start_s;
+    }
+  }
+  ADD_FAILURE() << "no fault";
+  return -1.0;
+}
+
+constexpr double kCycle_s = 100e-6;
+
+TEST(SupervisedLoop, NonFiniteReadingsTripTheirSensorAtOnce) {
+  const auto nan = [](double plant::SensorFrame::*field) {
+    return Injection{[field](plant::SensorFrame& f, double) { f.*field = NAN; }, {}};
+  };
+  EXPECT_NEAR(time_to_fault(nan(&plant::SensorFrame::spool_position_m), bit(Fault::kSpoolSensor)),
+              0.0, kCycle_s);
+  EXPECT_NEAR(time_to_fault(nan(&plant::SensorFrame::force_N), bit(Fault::kForceSensor)), 0.0,
+              kCycle_s);
+  EXPECT_NEAR(
+      time_to_fault(nan(&plant::SensorFrame::piston_position_m), bit(Fault::kPositionSensor)), 0.0,
+      kCycle_s);
+  EXPECT_NEAR(time_to_fault(nan(&plant::SensorFrame::chamber_pressure_1_Pa),
+                            bit(Fault::kPressureSensor) | bit(Fault::kControllerOutput)),
+              0.0, kCycle_s);
+}
+
+TEST(SupervisedLoop, StuckLoadCellTripsAfterTheStuckTime) {
+  double frozen = NAN;
+  Injection stuck{[&](plant::SensorFrame& f, double) {
+                    if (std::isnan(frozen)) frozen = f.force_N;
+                    f.force_N = frozen;
+                  },
+                  {}};
+  const double t = time_to_fault(stuck, bit(Fault::kForceSensor));
+  EXPECT_GE(t, 0.05 - kCycle_s);  // sensor_stuck_time_s
+  EXPECT_LE(t, 0.06);             // and the valve was busy all along
+}
+
+TEST(SupervisedLoop, SupplyDropTripsAfterItsTime) {
+  Injection drop{[](plant::SensorFrame& f, double) {
+                   f.supply_pressure_Pa = 20e5;
+                   f.saturated &= ~plant::kSaturatedSupplyPressure;
+                 },
+                 {}};
+  EXPECT_NEAR(time_to_fault(drop, bit(Fault::kSupplyPressureLoss)), 0.02 - kCycle_s, kCycle_s);
+}
+
+TEST(SupervisedLoop, StaleEncoderTripsAfterItsTime) {
+  plant::SensorFrame held{};
+  bool have = false;
+  Injection stale{[&](plant::SensorFrame& f, double) {
+                    if (!have) held = f, have = true;
+                    f.piston_position_m = held.piston_position_m;
+                    f.position_sample_count = held.position_sample_count;
+                  },
+                  {}};
+  // 5 ms (position_stale_time_s) after the last sample, which came at most 1 ms before.
+  const double t = time_to_fault(stale, bit(Fault::kPositionSensor));
+  EXPECT_GE(t, 0.004 - kCycle_s);
+  EXPECT_LE(t, 0.005 + kCycle_s);
+}
+
+TEST(SupervisedLoop, PositionRunawayTripsTheHardStrokeLimit) {
+  // The estimate runs away at 0.5 m/s from 95 mm: beyond 100 mm + 2 mm after 14 ms, before
+  // the following error (5 mm for 50 ms) could trip.
+  Injection runaway{
+      {}, [](control::StateEstimate& e, double since_s) { e.position_m += 0.5 * since_s; }};
+  EXPECT_NEAR(time_to_fault(runaway, bit(Fault::kHardStrokeLimit), false, 0.095), 0.014,
+              2 * kCycle_s);
+}
+
+}  // namespace
+}  // namespace isa::supervision
