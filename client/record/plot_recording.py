@@ -15,10 +15,11 @@ lambda.
 --step-metrics prints, for each step of the demand, the piston's rise time (10-90 %), 2 %
 settling time and overshoot, defined as in isa-sim (tools/sim/include/isa/sim/metrics.hpp).
 A step is a move of the demand between two rest levels: the demand is at rest at a sample
-when it stays within 1 um over the next 20 ms; a step starts at the last sample of one rest
-stretch and ends at the next rest stretch, if that level is at least --min-step-mm away. Its
-response window runs to the end of that rest stretch (the next move, or the recording's
-end). Rise: first crossings of 10 % and 90 % of the step, interpolated; settling: the last
+when it stays within 1 um over the next 20 ms; a step goes from one rest stretch to the next,
+if their levels are at least --min-step-mm apart. It starts at the first sample whose demand
+leaves the old level by more than 1 um (a raw step: the sample it jumps; a shaped demand: its
+first move, so the shaping counts in the response) and its window runs to the end of the new
+level (the next move, or the recording's end). Rise: first crossings of 10 % and 90 % of the step, interpolated; settling: the last
 time the piston leaves +/-2 % of the step around the new level, from the step's start;
 overshoot: the peak beyond the new level, in % of the step.
 """
@@ -111,10 +112,13 @@ def plot_all(header, c, t, out_prefix):
     save(figure, f"{out_prefix}-smc.png")
 
 
-def rest_mask(t, d):
-    """True where the demand stays within REST_TOLERANCE_M over the next REST_WINDOW_S."""
+def rest_window(t):
     dt = np.median(np.diff(t)) if len(t) > 1 else REST_WINDOW_S
-    window = max(2, int(round(REST_WINDOW_S / dt)))
+    return max(2, int(round(REST_WINDOW_S / dt)))
+
+
+def rest_mask(d, window):
+    """True where the demand stays within REST_TOLERANCE_M over the next `window` samples."""
     if len(d) < window:
         return np.zeros(len(d), dtype=bool)
     view = np.lib.stride_tricks.sliding_window_view(d, window)
@@ -165,18 +169,22 @@ def step_metrics(t, y, start_time, start, target):
 def print_step_metrics(c, t, min_step_m):
     d = c["demand_position"]
     y = c["piston_position"]
-    rests = stretches(rest_mask(t, d))
+    window = rest_window(t)
+    rests = stretches(rest_mask(d, window))
     found = 0
     print("step  time_s  from_mm  to_mm  rise_ms  settling_ms  overshoot_pct  settled")
     for (_, old_last), (new_first, new_last) in zip(rests, rests[1:]):
         start, target = d[old_last], d[new_first]
         if abs(target - start) < min_step_m:
             continue
-        window = slice(old_last, new_last + 1)
-        rise, settling, overshoot, settled = step_metrics(t[window], y[window], t[old_last],
+        # The step starts at the first sample that leaves the old level; the new level holds
+        # to the end of its last rest window.
+        begin = old_last + np.flatnonzero(np.abs(d[old_last:] - start) > REST_TOLERANCE_M)[0]
+        end = min(new_last + window, len(t))
+        rise, settling, overshoot, settled = step_metrics(t[begin:end], y[begin:end], t[begin],
                                                           start, target)
         found += 1
-        print(f"{found:4d}  {t[old_last]:6.3f}  {start * 1e3:7.3f}  {target * 1e3:5.3f}  "
+        print(f"{found:4d}  {t[begin]:6.3f}  {start * 1e3:7.3f}  {target * 1e3:5.3f}  "
               f"{rise * 1e3:7.2f}  {settling * 1e3:11.2f}  {overshoot:13.2f}  "
               f"{'yes' if settled else 'no'}")
     if found == 0:

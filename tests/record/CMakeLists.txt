@@ -6,6 +6,7 @@ add_executable(isa_record_tests
   sequence_tracker_test.cpp
   recorder_test.cpp
   record_process_test.cpp
+  plot_script_test.cpp
   ../control/allocation_counter.cpp)
 target_link_libraries(isa_record_tests PRIVATE isa_record_core isa_idl_test_support
                       GTest::gtest_main)
