@@ -53,7 +53,7 @@ actuators:
                                           # (0: at once): that sensor's fault
       sensor_stuck_time_s: 0.05           # a reading bit-identical this long while the valve
                                           # is driven (0: off): that sensor's fault
-      sensor_stuck_excitation_fraction: 0.05  # "driven": the spool command moved by this
+      sensor_stuck_excitation_fraction: 0.1  # "driven": the spool command moved by this
                                           # fraction of the spool range since the reading
                                           # last changed, supply pressure up
       position_stale_time_s: 0.005        # no new encoder sample this long (0: off; at least

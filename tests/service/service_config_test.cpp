@@ -188,7 +188,7 @@ TEST(ServiceConfig, SupervisionFieldsLoadAndAreRangeChecked) {
   const Supervision& s = load_service_config(kSamplePath).actuators.at(0).supervision;
   EXPECT_EQ(s.sensor_implausible_time_s, 0.01);
   EXPECT_EQ(s.sensor_stuck_time_s, 0.05);
-  EXPECT_EQ(s.sensor_stuck_excitation_fraction, 0.05);
+  EXPECT_EQ(s.sensor_stuck_excitation_fraction, 0.1);
   EXPECT_EQ(s.position_stale_time_s, 0.005);
   EXPECT_EQ(s.hard_stroke_margin_m, 0.002);
   EXPECT_PROBLEM(edited("sensor_implausible_time_s: 0.01", "sensor_implausible_time_s: -0.01"),
@@ -197,7 +197,7 @@ TEST(ServiceConfig, SupervisionFieldsLoadAndAreRangeChecked) {
   EXPECT_PROBLEM(edited("sensor_stuck_time_s: 0.05", "sensor_stuck_time_s: 11"),
                  "supervision.sensor_stuck_time_s = 11 is outside the allowed range [0, 10]");
   EXPECT_PROBLEM(
-      edited("sensor_stuck_excitation_fraction: 0.05", "sensor_stuck_excitation_fraction: 0"),
+      edited("sensor_stuck_excitation_fraction: 0.1", "sensor_stuck_excitation_fraction: 0"),
       "supervision.sensor_stuck_excitation_fraction = 0 is outside the allowed range [0.001, 2]");
   EXPECT_PROBLEM(edited("position_stale_time_s: 0.005", "position_stale_time_s: .nan"),
                  "supervision.position_stale_time_s = .nan is not finite");

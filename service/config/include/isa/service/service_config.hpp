@@ -85,8 +85,9 @@ struct Supervision {
   double sensor_stuck_time_s = 0.05;        // a reading bit-identical this long while the
                                             // valve is driven (0: off): sensor fault
   // "Driven": the spool command has moved by this fraction of the spool range since the
-  // reading last changed, with the supply pressure up.
-  double sensor_stuck_excitation_fraction = 0.05;
+  // reading last changed, with the supply pressure up. 0.1 (60 um) takes the command at least
+  // 10 um past the lands' 20 um leakage breakpoint on one side.
+  double sensor_stuck_excitation_fraction = 0.1;
   double position_stale_time_s = 0.005;  // no new encoder sample this long (0: off); at least
                                          // two encoder periods
   double hard_stroke_margin_m = 0.002;   // estimate this far outside [0, stroke]: fault

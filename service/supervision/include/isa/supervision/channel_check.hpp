@@ -20,6 +20,12 @@
 // restarts the stuck time and is never implausible. With noise-free sensors and a still
 // valve the check therefore waits, it does not trip; with the Table 4 noise the analogue
 // channels change nearly every sample.
+//
+// Margin, measured on the shipped plant (tests/supervision SupervisedLoop: 60 s holding still
+// at 50 mm, then six steps of 10..50 mm, SMC; stuck time 50 ms unless said): without noise the
+// load cell trips falsely with an excitation of 3% of the spool range (18 um span, while the
+// spool stays inside the lands' leakage region) and not with 4%; the default is 10%. With the
+// Table 4 noise nothing trips even at 0.5% or with a 2 ms stuck time.
 #pragma once
 
 #include <cstdint>
