@@ -33,15 +33,19 @@ service::Supervision limits() {
 class Scene {
  public:
   plant::SensorFrame frame;
-  control::StateEstimate estimate{kPosition_m, 0.0, 0.0};
-  control::Demand demand{kPosition_m, 0.0, 0.0, 0.0};
+  control::StateEstimate estimate;
+  control::Demand demand;
   double spool_command_m = 0.0;
   bool loop_closed = true;
-  // Edits this cycle's frame/estimate/demand (a fault injection), given the cycle (1-based).
+  // Edits this cycle's frame/estimate/demand/command (a fault injection), given the cycle
+  // (1-based); each cycle starts from the healthy values.
   std::function<void(Scene&, int)> edit;
 
   FaultSet step(FaultMonitor& monitor) {
     ++cycle_;
+    estimate = {kPosition_m, 0.0, 0.0};
+    demand = {kPosition_m, 0.0, 0.0, 0.0};
+    spool_command_m = 0.0;
     const auto dither = [&] { return static_cast<double>(static_cast<int>(rng_() % 3) - 1); };
     frame.time_s = cycle_ * kDt;
     if (cycle_ % 10 == 0) ++frame.position_sample_count;
@@ -87,23 +91,31 @@ TEST(FaultMonitor, HealthyActuatorHasNoFaultFor10s) {
   EXPECT_EQ(m.first_fault_reason(), "");
 }
 
-// A check whose cause starts at cycle 1: trips on cycle `expected` with exactly `fault`.
-void expect_trips_at(Scene& scene, const service::Supervision& l, int expected, Fault fault) {
+// A check whose cause starts at cycle 1: trips on cycle `expected` with exactly `fault`, and
+// clears within `cycles_to_clear` once the cause goes.
+void expect_trips_at(Scene& scene, const service::Supervision& l, int expected, Fault fault,
+                     int cycles_to_clear = 1) {
   FaultMonitor m = monitor(l);
   FaultSet faults = 0;
   EXPECT_EQ(scene.cycles_until_fault(m, 2 * expected + 100, &faults), expected);
   EXPECT_EQ(faults, bit(fault)) << "faults " << faults;
   EXPECT_EQ(m.first_fault(), bit(fault));
+  scene.edit = nullptr;
+  int cycles = 1;
+  while (scene.step(m) != 0 && cycles <= cycles_to_clear) ++cycles;
+  EXPECT_LE(cycles, cycles_to_clear) << "not cleared once the cause went";
+  EXPECT_EQ(m.first_fault(), bit(fault));  // the record of the first fault stays
 }
 
 TEST(FaultMonitor, FollowingErrorAfterItsTimeOnlyWithTheLoopClosed) {
+  const auto error = [](Scene& s, int) { s.demand.position_m = kPosition_m + 0.006; };
   Scene scene;
-  scene.edit = [](Scene& s, int) { s.demand.position_m = kPosition_m + 0.006; };
+  scene.edit = error;
   expect_trips_at(scene, limits(), 500, Fault::kFollowingError);  // 0.05 s
 
   FaultMonitor m = monitor();
   Scene open;
-  open.edit = scene.edit;
+  open.edit = error;
   open.loop_closed = false;
   EXPECT_EQ(open.cycles_until_fault(m, 2000), 0);
 }
@@ -175,15 +187,31 @@ TEST(FaultMonitor, NonFiniteReadingSetsItsChannelsBitAtOnce) {
 }
 
 TEST(FaultMonitor, ImplausibleReadingAfterItsTime) {
+  const auto beyond = [](Scene& s, int) { s.frame.force_N = 9000.0; };  // the cell ends at 7260 N
   Scene scene;
-  scene.edit = [](Scene& s, int) { s.frame.force_N = 9000.0; };  // the load cell ends at 7260 N
-  expect_trips_at(scene, limits(), 100, Fault::kForceSensor);    // 0.01 s
+  scene.edit = beyond;
+  expect_trips_at(scene, limits(), 100, Fault::kForceSensor);  // 0.01 s
   FaultMonitor m = monitor();
   Scene again;
-  again.edit = scene.edit;
+  again.edit = beyond;
   again.cycles_until_fault(m, 100);
   EXPECT_EQ(m.first_fault_reason(),
             "force sensor reading 9000 N outside [-5001, 7261] N for 10 ms");
+}
+
+TEST(FaultMonitor, IdealSensorsMayReadBeyondTheRangeUpToTheRelief) {
+  // Ideal (simulated) sensors do not clip: a chamber at the 220 bar relief is plausible, one
+  // at 260 bar (beyond a quarter of the 200 bar span more) is not.
+  plant::PlantParams ideal = plant::default_plant_params();
+  ideal.sensors.ideal = true;
+  const auto at = [&](double pressure_Pa) {
+    FaultMonitor m(limits(), ideal, kDt);
+    Scene scene;
+    scene.edit = [&](Scene& s, int) { s.frame.chamber_pressure_1_Pa = pressure_Pa; };
+    return scene.cycles_until_fault(m, 1000);
+  };
+  EXPECT_EQ(at(225e5), 0);
+  EXPECT_EQ(at(260e5), 100);
 }
 
 TEST(FaultMonitor, StuckReadingWhileTheValveMovesAfterItsTime) {
@@ -197,16 +225,18 @@ TEST(FaultMonitor, StuckReadingWhileTheValveMovesAfterItsTime) {
 
 TEST(FaultMonitor, EncoderStaleAfterItsTime) {
   service::Supervision l = limits();
-  Scene scene;
-  scene.edit = [](Scene& s, int i) {
+  const auto no_new_sample = [](Scene& s, int i) {
     if (i >= 10) s.frame.position_sample_count = 1;  // the sample of cycle 10, then none
   };
-  // The sample arrives at cycle 10; 0.005 s (50 cycles) without another: cycle 60.
-  expect_trips_at(scene, l, 60, Fault::kPositionSensor);
+  Scene scene;
+  scene.edit = no_new_sample;
+  // The sample arrives at cycle 10; 0.005 s (50 cycles) without another: cycle 60. Cleared by
+  // the next sample, at most 10 cycles on.
+  expect_trips_at(scene, l, 60, Fault::kPositionSensor, 10);
   l.position_stale_time_s = 0.0;  // off
   FaultMonitor m = monitor(l);
   Scene off;
-  off.edit = scene.edit;
+  off.edit = no_new_sample;
   EXPECT_EQ(off.cycles_until_fault(m, 1000), 0);
 }
 
