@@ -82,24 +82,6 @@ bool finite(const control::StateEstimate& e) {
          std::isfinite(e.acceleration_m_s2);
 }
 
-// The SI unit of a channel's readings, for reasons.
-std::string_view unit(Channel channel) {
-  switch (channel) {
-    case Channel::kPosition:
-    case Channel::kSpool:
-      return " m";
-    case Channel::kForce:
-      return " N";
-    default:
-      return " Pa";
-  }
-}
-
-// The lowest bit of a non-empty set.
-FaultSet lowest(FaultSet faults) {
-  return faults & (~faults + 1u);
-}
-
 }  // namespace
 
 std::string_view channel_name(Channel channel) {
@@ -191,78 +173,6 @@ FaultSet FaultMonitor::step(const plant::SensorFrame& frame, const control::Stat
   present_ = faults;
   if (first_fault_ == 0 && faults != 0) record_first(faults, estimate, spool_command_m);
   return faults;
-}
-
-void FaultMonitor::describe_channel(Channel channel) {
-  const ChannelCheck& c = checks_[static_cast<int>(channel)];
-  ReasonText& r = first_reason_;
-  r << channel_name(channel) << " sensor ";
-  switch (problems_[static_cast<int>(channel)]) {
-    case ChannelProblem::kNonFinite:
-      r << "reading not finite";
-      break;
-    case ChannelProblem::kImplausible:
-      r << "reading " << c.reading() << unit(channel) << " outside [" << c.settings().plausible_min
-        << ", " << c.settings().plausible_max << "]" << unit(channel) << " for "
-        << c.implausible_s() * 1e3 << " ms";
-      break;
-    case ChannelProblem::kStuck:
-      r << "stuck at " << c.reading() << unit(channel) << " for " << c.unchanged_s() * 1e3
-        << " ms while the spool command spanned " << c.command_span_m() * 1e6 << " um";
-      break;
-    case ChannelProblem::kNone:
-      r << "stale: no new encoder sample for " << stale_.held_s() * 1e3 << " ms";
-      break;
-  }
-}
-
-void FaultMonitor::record_first(FaultSet faults, const control::StateEstimate& estimate,
-                                double spool_command_m) {
-  first_fault_ = lowest(faults);
-  ReasonText& r = first_reason_;
-  r.clear();
-  switch (static_cast<Fault>(first_fault_)) {
-    case Fault::kFollowingError:
-      r << "following error " << std::abs(following_error_m_) * 1e3 << " mm > "
-        << limits_.following_error_limit_m * 1e3 << " mm for " << following_.held_s() * 1e3
-        << " ms";
-      break;
-    case Fault::kSupplyPressureLoss:
-      r << "supply pressure " << supply_Pa_ * 1e-5 << " bar < "
-        << limits_.min_supply_pressure_Pa * 1e-5 << " bar for " << supply_low_.held_s() * 1e3
-        << " ms";
-      break;
-    case Fault::kPositionSensor:
-      describe_channel(Channel::kPosition);
-      break;
-    case Fault::kSpoolSensor:
-      describe_channel(Channel::kSpool);
-      break;
-    case Fault::kForceSensor:
-      describe_channel(Channel::kForce);
-      break;
-    case Fault::kPressureSensor:
-      for (int i = static_cast<int>(Channel::kSupplyPressure); i < kChannelCount; ++i) {
-        if (problems_[i] != ChannelProblem::kNone) {
-          describe_channel(static_cast<Channel>(i));
-          break;
-        }
-      }
-      break;
-    case Fault::kHardStrokeLimit:
-      r << "estimated position " << estimate.position_m * 1e3 << " mm outside [0, "
-        << stroke_m_ * 1e3 << "] mm by more than " << limits_.hard_stroke_margin_m * 1e3 << " mm";
-      break;
-    case Fault::kEstimatorDiverged:
-      r << "state estimate not finite (position " << estimate.position_m << " m)";
-      break;
-    case Fault::kControllerOutput:
-      r << "spool command not finite (" << spool_command_m << ")";
-      break;
-    default:
-      r << "fault";
-      break;
-  }
 }
 
 void FaultMonitor::reset() {
