@@ -4,7 +4,9 @@ find_package(CLI11 REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(Threads REQUIRED)
 
-add_library(isa_daemon STATIC src/actuator.cpp src/service.cpp)
+add_library(isa_daemon STATIC
+  src/actuator.cpp src/actuator_supervisor.cpp src/command_gate.cpp src/service.cpp
+  src/telemetry_message.cpp src/tuning.cpp)
 target_include_directories(isa_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(isa_daemon PUBLIC isa::service_config isa::state_machine isa::control
                       isa::plant isa::rt isa::idl spdlog::spdlog Threads::Threads)

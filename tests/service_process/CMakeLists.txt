@@ -1,5 +1,10 @@
-# The real isa-service process on a private loopback domain, driven over DDS.
-add_executable(isa_service_process_tests service_process_test.cpp)
+# The real isa-service process on private loopback domains, driven over DDS.
+add_executable(isa_service_process_tests
+  service_fixture.cpp
+  lifecycle_test.cpp
+  watchdog_test.cpp
+  ownership_test.cpp
+  bad_input_test.cpp)
 target_link_libraries(isa_service_process_tests PRIVATE isa_idl_test_support GTest::gtest_main)
 target_compile_definitions(isa_service_process_tests PRIVATE
   ISA_SERVICE_EXE="$<TARGET_FILE:isa-service>"

@@ -29,6 +29,9 @@ Actuator::Actuator(const service::ActuatorConfig& config, const service::RtOptio
       model_(plant::default_plant_params()),
       estimator_(model_, estimator_params(rt.period_s)),
       smc_(model_, config.tuning.smc),
+      linear_(model_, config.tuning.linear),
+      selector_(model_, smc_, linear_, config.tuning.controller,
+                control::ControllerSelector::Params{}),
       shaper_(model_, control::DemandShaper::Params{}, config.tuning.demand_source) {
   shaper_.reset(plant_.sensor_frame().piston_position_m);
 }
@@ -36,6 +39,13 @@ Actuator::Actuator(const service::ActuatorConfig& config, const service::RtOptio
 double Actuator::clamp_to_soft_limits(double position_m) const {
   return std::clamp(position_m, config_.soft_limits.min_position_m,
                     config_.soft_limits.max_position_m);
+}
+
+void Actuator::apply(const ActiveTuning& tuning) {
+  selector_.select(tuning.controller);
+  shaper_.select(tuning.demand_source);
+  smc_.stage_validated_tuning(tuning.smc);
+  linear_.stage_design(tuning.linear, tuning.linear_design);
 }
 
 void Actuator::enter(const ModeCommand& mode, const control::StateEstimate& estimate) {
@@ -49,6 +59,8 @@ void Actuator::enter(const ModeCommand& mode, const control::StateEstimate& esti
         hold_position_m_ = clamp_to_soft_limits(estimate.position_m);
         shaper_.reset(estimate.position_m);
         smc_.reset(shaper_.output());
+        linear_.reset();
+        selector_.reset();
       }
       break;
     case service::State::kStopping: {
@@ -64,7 +76,9 @@ void Actuator::enter(const ModeCommand& mode, const control::StateEstimate& esti
   mode_ = mode;
 }
 
-void Actuator::step(const rt::CycleInfo& info, TelemetrySample* telemetry) {
+void Actuator::step(const rt::CycleInfo& info, service::FaultSet loop_faults,
+                    TelemetrySample* telemetry) {
+  const service::FaultSet faults = loop_faults;
   const plant::SensorFrame frame = plant_.sensor_frame();  // a copy: advance() overwrites it
   const double dt = static_cast<double>(info.periods) * period_s_;
   const control::StateEstimate estimate = estimator_.step(frame, dt);
@@ -73,8 +87,9 @@ void Actuator::step(const rt::CycleInfo& info, TelemetrySample* telemetry) {
   if (mode_in.read_new(mode) && mode.epoch != mode_.epoch) enter(mode, estimate);
   SetpointCommand setpoint;
   if (setpoint_in.read_new(setpoint)) setpoint_ = setpoint;
+  TuningCommand tuning;
+  if (tuning_in.read_new(tuning)) apply(tuning.tuning);
 
-  control::SmcOutput smc{};
   bool at_rest = false;
   std::uint32_t limit_flags = 0;
   if (service::loop_closed(mode_.state)) {
@@ -86,11 +101,13 @@ void Actuator::step(const rt::CycleInfo& info, TelemetrySample* telemetry) {
       target = stop_target_m_;
     }
     const double clamped = clamp_to_soft_limits(target);
-    if (clamped != target) limit_flags |= 0x2u;  // LIMIT_SOFT_STROKE
+    if (clamped != target) limit_flags |= service::bit(service::LimitFlag::kSoftStroke);
     const control::Demand& demand = shaper_.step(clamped, frame, dt);
-    smc = smc_.step(frame, estimate, demand, dt);
-    spool_command_m_ = smc.spool_demand_m;
-    if (smc.spool_saturated) limit_flags |= 0x1u;  // LIMIT_SPOOL_SATURATED
+    spool_command_m_ = selector_.step(frame, estimate, demand, dt).spool_demand_m;
+    const bool saturated = selector_.kind() == control::ControllerKind::kSlidingMode
+                               ? selector_.smc_output().spool_saturated
+                               : selector_.linear_output().spool_saturated;
+    if (saturated) limit_flags |= service::bit(service::LimitFlag::kSpoolSaturated);
     at_rest = std::abs(demand.velocity_m_s) < kRestVelocity_m_s &&
               std::abs(demand.acceleration_m_s2) < kRestAcceleration_m_s2 &&
               std::abs(demand.position_m - clamped) < kRestPosition_m;
@@ -111,11 +128,14 @@ void Actuator::step(const rt::CycleInfo& info, TelemetrySample* telemetry) {
     telemetry->estimate = estimate;
     telemetry->mass_ratio = estimator_.output().mass_ratio;
     telemetry->demand = shaper_.output();
-    telemetry->smc = smc;
+    telemetry->smc = selector_.smc_output();
+    telemetry->controller = selector_.kind();
+    telemetry->transfer_offset_m = selector_.output().transfer_offset_m;
     telemetry->spool_command_m = spool_command_m_;
     telemetry->state = mode_.state;
     telemetry->limit_flags = limit_flags;
-    feedback_out.write(RtFeedback{mode_.epoch, at_rest, estimate.position_m});
+    telemetry->active_faults = faults;
+    feedback_out.write(RtFeedback{mode_.epoch, at_rest, estimate.position_m, faults});
   }
 }
 

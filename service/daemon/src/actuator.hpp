@@ -13,8 +13,10 @@
 
 #include <cstdint>
 
+#include "isa/control/controller_selector.hpp"
 #include "isa/control/demand.hpp"
 #include "isa/control/demand_shaper.hpp"
+#include "isa/control/linear_controller.hpp"
 #include "isa/control/nominal_model.hpp"
 #include "isa/control/sliding_mode_controller.hpp"
 #include "isa/control/state_estimator.hpp"
@@ -22,8 +24,10 @@
 #include "isa/plant/simulated_plant.hpp"
 #include "isa/rt/latest_value.hpp"
 #include "isa/rt/periodic_loop.hpp"
+#include "isa/service/fault.hpp"
 #include "isa/service/service_config.hpp"
 #include "isa/service/state_machine.hpp"
+#include "tuning.hpp"
 
 namespace isa::daemon {
 
@@ -43,9 +47,16 @@ struct SetpointCommand {
 
 // RT -> non-RT, at the telemetry rate.
 struct RtFeedback {
-  std::uint64_t epoch = 0;  // the mode epoch the RT side runs
-  bool at_rest = false;     // STOPPING: the demand has come to rest at its stop target
-  double position_m = 0.0;  // estimated piston position
+  std::uint64_t epoch = 0;              // the mode epoch the RT side runs
+  bool at_rest = false;                 // STOPPING: the demand has come to rest at its stop target
+  double position_m = 0.0;              // estimated piston position
+  service::FaultSet active_faults = 0;  // fault causes the RT monitor sees now
+};
+
+// Non-RT -> RT: a validated tuning to apply at the next cycle boundary.
+struct TuningCommand {
+  ActiveTuning tuning;
+  std::uint64_t serial = 0;  // +1 per accepted request
 };
 
 // RT -> non-RT through the telemetry ring: a plain struct (not the DDS type).
@@ -57,10 +68,13 @@ struct TelemetrySample {
   control::StateEstimate estimate;
   double mass_ratio = 1.0;
   control::Demand demand;
-  control::SmcOutput smc;
+  control::SmcOutput smc;  // valid when controller is kSlidingMode
+  control::ControllerKind controller = control::ControllerKind::kSlidingMode;
+  double transfer_offset_m = 0.0;
   double spool_command_m = 0.0;
   service::State state = service::State::kInit;
   std::uint32_t limit_flags = 0;
+  service::FaultSet active_faults = 0;
 };
 
 class Actuator {
@@ -71,18 +85,23 @@ class Actuator {
 
   // RT-safe. One loop call: frame -> estimate -> demand -> valve -> plant (info.periods
   // periods). Fills `telemetry` when it is not null.
-  void step(const rt::CycleInfo& info, TelemetrySample* telemetry);
+  // `loop_faults`: faults of the loop itself (rt_overrun), reported with the actuator's own.
+  void step(const rt::CycleInfo& info, service::FaultSet loop_faults, TelemetrySample* telemetry);
   // Not concurrent with step() (after the loop stopped): valve to null.
   void apply_valve_null() { plant_.apply_valve_command(0.0); }
 
   const service::ActuatorConfig& config() const { return config_; }
+  // The controllers' nominal model (non-RT users: tuning validation and design).
+  const control::NominalModel& model() const { return model_; }
 
   rt::LatestValue<ModeCommand> mode_in;
   rt::LatestValue<SetpointCommand> setpoint_in;
+  rt::LatestValue<TuningCommand> tuning_in;
   rt::LatestValue<RtFeedback> feedback_out;
 
  private:
   void enter(const ModeCommand& mode, const control::StateEstimate& estimate);
+  void apply(const ActiveTuning& tuning);
   double clamp_to_soft_limits(double position_m) const;
 
   const service::ActuatorConfig& config_;
@@ -91,6 +110,8 @@ class Actuator {
   control::NominalModel model_;
   control::StateEstimator estimator_;
   control::SlidingModeController smc_;
+  control::LinearController linear_;
+  control::ControllerSelector selector_;
   control::DemandShaper shaper_;
   ModeCommand mode_{};
   SetpointCommand setpoint_{};

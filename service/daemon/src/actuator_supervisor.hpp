@@ -1,0 +1,81 @@
+// The non-RT half of one hosted actuator: its state machine, command rights, tuning in
+// force, setpoint watchdog and the bookkeeping behind Status. It turns each request from the
+// network into a decision (and the reply to publish), and drives the RT half (Actuator)
+// only through its mailboxes, with values already validated.
+//
+// DDS-free: the Service reads the topics, hands samples here and writes what comes back.
+// Not RT: runs on the service's DDS thread (replies carry std::string reasons).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "actuator.hpp"
+#include "command_gate.hpp"
+#include "isa/idl/types.hpp"
+#include "isa/service/state_machine.hpp"
+#include "tuning.hpp"
+
+namespace isa::daemon {
+
+// CLOCK_MONOTONIC in ns: the service's time base (isa.idl).
+std::int64_t monotonic_ns();
+
+class ActuatorSupervisor {
+ public:
+  explicit ActuatorSupervisor(Actuator& actuator);
+
+  // ---- requests (each returns what to publish) ----
+  isa_v1_StateCommandResult on_state_command(const isa_v1_StateCommand& command);
+  isa_v1_TuningResult on_tuning(const isa_v1_TuningRequest& request);
+  // `instance`: the request's DDS instance handle (its loss releases the claim).
+  isa_v1_OwnershipStatus on_ownership(const isa_v1_OwnershipRequest& request,
+                                      std::uint64_t instance);
+  // A claim instance is no longer alive; the new OwnershipStatus if that freed the actuator.
+  std::optional<isa_v1_OwnershipStatus> on_instance_lost(std::uint64_t instance);
+  // Validates and forwards a setpoint; the rejection reason (for the log) or nothing.
+  // Stale or repeated sequence numbers are dropped silently (isa.idl) and give nothing.
+  std::optional<std::string> on_setpoint(const isa_v1_Setpoint& setpoint);
+
+  // ---- internal events, called on every pass of the service's command loop ----
+  // The setpoint watchdog, STOPPING's completion, faults reported by the RT side.
+  void poll();
+  // The transition that start-up and shut-down need (init complete, disable).
+  void handle(service::Event event);
+
+  // ---- what Status and OwnershipStatus publish ----
+  void fill_status(isa_v1_Status& status) const;
+  isa_v1_OwnershipStatus ownership_status() const;
+  // Set by every transition and ownership change; cleared by take_status_changed().
+  bool take_status_changed();
+
+  service::State state() const { return machine_.state(); }
+  const ActiveTuning& tuning() const { return tuning_; }
+  std::uint32_t id() const { return actuator_.config().id; }
+
+ private:
+  void apply(const service::Transition& transition);
+  Verdict admit(std::uint64_t client_id, RequestTopic topic, std::uint64_t request_id);
+
+  Actuator& actuator_;
+  service::StateMachine machine_;
+  CommandGate gate_;
+  ActiveTuning tuning_;
+  std::uint64_t tuning_serial_ = 0;
+  std::uint64_t epoch_ = 0;
+  service::State previous_state_ = service::State::kInit;
+  std::int64_t transition_time_ns_ = 0;
+  service::Reason transition_reason_ = service::Reason::kNotApplicable;
+  bool status_changed_ = true;
+  // Watchdog: armed by the first setpoint of an ACTIVE epoch.
+  std::int64_t last_setpoint_ns_ = 0;
+  bool watchdog_armed_ = false;
+  std::uint64_t setpoint_sequence_ = 0;
+  // The last ownership request handled, for OwnershipStatus.
+  std::uint64_t last_ownership_client_ = 0;
+  std::uint64_t last_ownership_request_ = 0;
+  Verdict last_ownership_verdict_;
+};
+
+}  // namespace isa::daemon

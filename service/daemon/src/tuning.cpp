@@ -1,0 +1,75 @@
+#include "tuning.hpp"
+
+#include "isa/config/field_visitor.hpp"
+
+namespace isa::daemon {
+
+namespace {
+
+std::string joined(const config::ConfigError& error) {
+  std::string text;
+  for (const std::string& problem : error.problems()) text += (text.empty() ? "" : "; ") + problem;
+  return text;
+}
+
+Verdict invalid(std::string reason) {
+  return {isa_v1_RESULT_REJECTED_INVALID, std::move(reason)};
+}
+
+}  // namespace
+
+TuningDecision decide_tuning(const isa_v1_TuningRequest& request, const ActiveTuning& current,
+                             service::State state, const control::NominalModel& model) {
+  TuningDecision decision{{}, current};
+  ActiveTuning& next = decision.tuning;
+  const auto kind = static_cast<unsigned>(request.controller_kind);
+  if (kind > static_cast<unsigned>(control::ControllerKind::kLinear)) {
+    decision.verdict = invalid("controller_kind = " + std::to_string(kind) + " is not in [0, 1]");
+    return decision;
+  }
+  const auto source = static_cast<unsigned>(request.demand_source);
+  if (source > static_cast<unsigned>(control::DemandSource::kConstrainedTrajectory)) {
+    decision.verdict = invalid("demand_source = " + std::to_string(source) + " is not in [0, 2]");
+    return decision;
+  }
+  next.controller = static_cast<control::ControllerKind>(kind);
+  next.demand_source = static_cast<control::DemandSource>(source);
+  if (next.controller != current.controller && !service::controller_switch_allowed(state)) {
+    decision.verdict = {isa_v1_RESULT_REJECTED_STATE,
+                        "controller_kind changes only in DISABLED or HOLD; the actuator is " +
+                            std::string(service::to_string(state))};
+    return decision;
+  }
+  try {
+    if (request.has_smc) {
+      next.smc = {request.smc.lambda_rad_s, request.smc.eta_m_s3, request.smc.gain_bound,
+                  request.smc.g_factor};
+      config::validate_fields(next.smc, "smc");
+    }
+    if (request.has_linear) {
+      next.linear = {request.linear.damping_ratio, request.linear.phase_margin_rad,
+                     request.linear.dual_gain_compensation};
+      next.linear_design = control::design_linear_controller(model, next.linear);
+    }
+  } catch (const config::ConfigError& error) {
+    decision.verdict = invalid(joined(error));
+    return decision;
+  }
+  decision.verdict.reason = "tuning staged";
+  return decision;
+}
+
+void to_idl(const control::SmcTuning& in, isa_v1_SmcTuning& out) {
+  out.lambda_rad_s = in.lambda_rad_s;
+  out.eta_m_s3 = in.eta_m_s3;
+  out.gain_bound = in.gain_bound;
+  out.g_factor = in.g_factor;
+}
+
+void to_idl(const control::LinearTuning& in, isa_v1_LinearTuning& out) {
+  out.damping_ratio = in.damping_ratio;
+  out.phase_margin_rad = in.phase_margin_rad;
+  out.dual_gain_compensation = in.dual_gain_compensation;
+}
+
+}  // namespace isa::daemon

@@ -1,0 +1,47 @@
+// Tuning over the network: a TuningRequest checked against its ranges and the actuator's
+// state, and turned into the value the RT thread applies (the linear design included, so
+// the RT thread never designs).
+//
+// Rules (design.md): the controller kind changes only in DISABLED or HOLD; the demand
+// source and the gains change at any time (the shaper and the controllers switch and slew
+// bumplessly at a cycle boundary).
+// Not RT: validation allocates (the reasons).
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "command_gate.hpp"
+#include "isa/control/controller_selector.hpp"
+#include "isa/control/demand_shaper.hpp"
+#include "isa/control/linear_controller.hpp"
+#include "isa/control/nominal_model.hpp"
+#include "isa/control/smc_tuning.hpp"
+#include "isa/idl/types.hpp"
+#include "isa/service/state_machine.hpp"
+
+namespace isa::daemon {
+
+// The tuning in force (also what Status publishes). Trivially copyable: it travels to the
+// RT thread through a LatestValue mailbox.
+struct ActiveTuning {
+  control::ControllerKind controller = control::ControllerKind::kSlidingMode;
+  control::DemandSource demand_source = control::DemandSource::kConstrainedTrajectory;
+  control::SmcTuning smc;
+  control::LinearTuning linear;
+  control::LinearDesign linear_design;
+};
+
+struct TuningDecision {
+  Verdict verdict;
+  ActiveTuning tuning;  // the new tuning when accepted
+};
+
+// `current`: the tuning in force; `state`: the actuator's state now.
+TuningDecision decide_tuning(const isa_v1_TuningRequest& request, const ActiveTuning& current,
+                             service::State state, const control::NominalModel& model);
+
+void to_idl(const control::SmcTuning& in, isa_v1_SmcTuning& out);
+void to_idl(const control::LinearTuning& in, isa_v1_LinearTuning& out);
+
+}  // namespace isa::daemon

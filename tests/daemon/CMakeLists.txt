@@ -1,0 +1,4 @@
+# The daemon's DDS-free parts (command rights, tuning decisions).
+add_executable(isa_daemon_tests command_gate_test.cpp tuning_test.cpp)
+target_link_libraries(isa_daemon_tests PRIVATE isa_daemon GTest::gtest_main)
+gtest_discover_tests(isa_daemon_tests DISCOVERY_TIMEOUT 30)

@@ -1,0 +1,71 @@
+// Tuning decisions: ranges with the field named, the controller switch only in DISABLED or
+// HOLD, the linear design made on the network side, untouched parts kept.
+#include "tuning.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "isa/plant/parameters.hpp"
+
+namespace isa::daemon {
+namespace {
+
+class Tuning : public ::testing::Test {
+ protected:
+  Tuning() : model_(plant::default_plant_params()) {
+    current_.linear_design = control::design_linear_controller(model_, current_.linear);
+    request_.controller_kind = isa_v1_CONTROLLER_SLIDING_MODE;
+    request_.demand_source = isa_v1_DEMAND_CONSTRAINED_TRAJECTORY;
+  }
+  control::NominalModel model_;
+  ActiveTuning current_;
+  isa_v1_TuningRequest request_{};
+};
+
+TEST_F(Tuning, OutOfRangeGainsAreRejectedNamingTheField) {
+  request_.has_smc = true;
+  request_.smc = {2000.0, 500.0, 0.5, 0.32};
+  const TuningDecision d = decide_tuning(request_, current_, service::State::kActive, model_);
+  EXPECT_EQ(d.verdict.code, isa_v1_RESULT_REJECTED_INVALID);
+  EXPECT_NE(d.verdict.reason.find("lambda_rad_s = 2000"), std::string::npos) << d.verdict.reason;
+  EXPECT_NE(d.verdict.reason.find("gain_bound = 0.5"), std::string::npos) << d.verdict.reason;
+}
+
+TEST_F(Tuning, ControllerSwitchOnlyInDisabledOrHold) {
+  request_.controller_kind = isa_v1_CONTROLLER_LINEAR;
+  for (service::State s :
+       {service::State::kActive, service::State::kStopping, service::State::kFault}) {
+    EXPECT_EQ(decide_tuning(request_, current_, s, model_).verdict.code,
+              isa_v1_RESULT_REJECTED_STATE)
+        << service::to_string(s);
+  }
+  for (service::State s : {service::State::kDisabled, service::State::kHold}) {
+    const TuningDecision d = decide_tuning(request_, current_, s, model_);
+    EXPECT_TRUE(d.verdict.accepted()) << d.verdict.reason;
+    EXPECT_EQ(d.tuning.controller, control::ControllerKind::kLinear);
+  }
+}
+
+TEST_F(Tuning, AcceptedLinearTuningCarriesItsDesignAndKeepsTheRest) {
+  request_.has_linear = true;
+  request_.linear = {0.5, 50.0 * M_PI / 180.0, false};
+  request_.demand_source = isa_v1_DEMAND_LINEAR_FILTER;
+  const TuningDecision d = decide_tuning(request_, current_, service::State::kActive, model_);
+  ASSERT_TRUE(d.verdict.accepted()) << d.verdict.reason;
+  const control::LinearDesign expected = control::design_linear_controller(model_, d.tuning.linear);
+  EXPECT_EQ(d.tuning.linear_design.proportional_gain, expected.proportional_gain);
+  EXPECT_NE(d.tuning.linear_design.proportional_gain, current_.linear_design.proportional_gain);
+  EXPECT_EQ(d.tuning.demand_source, control::DemandSource::kLinearFilter);
+  EXPECT_EQ(d.tuning.smc.lambda_rad_s, current_.smc.lambda_rad_s);  // has_smc false: kept
+}
+
+TEST_F(Tuning, EnumerationsOutOfRangeAreRejected) {
+  request_.demand_source = static_cast<isa_v1_DemandSource>(7);
+  const TuningDecision d = decide_tuning(request_, current_, service::State::kHold, model_);
+  EXPECT_EQ(d.verdict.code, isa_v1_RESULT_REJECTED_INVALID);
+  EXPECT_NE(d.verdict.reason.find("demand_source = 7"), std::string::npos) << d.verdict.reason;
+}
+
+}  // namespace
+}  // namespace isa::daemon

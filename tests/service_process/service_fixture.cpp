@@ -1,0 +1,218 @@
+#include "service_fixture.hpp"
+
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <functional>
+#include <regex>
+#include <sstream>
+#include <thread>
+
+#include "loopback.hpp"
+
+extern char** environ;
+
+namespace isa::test {
+
+using idl::Participant;
+
+std::string read_text_file(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+pid_t spawn(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid = -1;
+  if (posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) != 0) return -1;
+  return pid;
+}
+
+std::optional<int> wait_exit(pid_t pid, std::chrono::milliseconds timeout) {
+  const auto deadline = Clock::now() + timeout;
+  while (Clock::now() < deadline) {
+    int status = 0;
+    const pid_t r = waitpid(pid, &status, WNOHANG);
+    if (r == pid) return status;
+    if (r < 0) return std::nullopt;
+    std::this_thread::sleep_for(10ms);
+  }
+  return std::nullopt;
+}
+
+std::int64_t monotonic_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+// ---- TestClient -----------------------------------------------------------------------------
+
+TestClient::TestClient(dds_domainid_t domain, std::uint64_t client_id, std::string name)
+    : client_id_(client_id), name_(std::move(name)), participant_(domain) {}
+
+bool TestClient::connect(std::chrono::milliseconds timeout) {
+  const dds_duration_t t = std::chrono::duration_cast<std::chrono::nanoseconds>(timeout).count();
+  return command_writer_.wait_for_readers(1, t) && setpoint_writer_.wait_for_readers(1, t) &&
+         tuning_writer_.wait_for_readers(1, t) && ownership_writer_.wait_for_readers(1, t) &&
+         result_reader_.wait_for_writers(1, t) && tuning_result_reader_.wait_for_writers(1, t) &&
+         ownership_status_reader_.wait_for_writers(1, t) && status_reader_.wait_for_writers(1, t);
+}
+
+std::optional<isa_v1_OwnershipStatus> TestClient::ownership(isa_v1_OwnershipAction action,
+                                                            std::uint32_t actuator) {
+  isa_v1_OwnershipRequest request{};
+  request.actuator_id = actuator;
+  request.client_id = client_id_;
+  request.request_id = next_request_id();
+  request.action = action;
+  std::snprintf(request.client_name, sizeof request.client_name, "%s", name_.c_str());
+  if (ownership_writer_.write(request) < 0) return std::nullopt;
+  std::optional<isa_v1_OwnershipStatus> answer;
+  wait_for(ownership_status_reader_, participant_, 10s, [&](const isa_v1_OwnershipStatus& s) {
+    if (s.actuator_id != actuator || s.last_client_id != client_id_ ||
+        s.last_request_id != request.request_id)
+      return false;
+    answer = s;
+    return true;
+  });
+  return answer;
+}
+
+std::optional<isa_v1_StateCommandResult> TestClient::command(
+    isa_v1_StateCommandKind kind, std::uint32_t actuator, std::optional<std::uint64_t> request_id,
+    std::chrono::milliseconds timeout) {
+  const isa_v1_StateCommand cmd{actuator, client_id_, request_id.value_or(next_request_id()), kind};
+  if (command_writer_.write(cmd) < 0) return std::nullopt;
+  std::optional<isa_v1_StateCommandResult> result;
+  wait_for(result_reader_, participant_, timeout, [&](const isa_v1_StateCommandResult& r) {
+    if (r.client_id != client_id_ || r.request_id != cmd.request_id) return false;
+    result = r;
+    return true;
+  });
+  return result;
+}
+
+std::optional<isa_v1_TuningResult> TestClient::tune(isa_v1_TuningRequest request,
+                                                    std::chrono::milliseconds timeout) {
+  request.client_id = client_id_;
+  if (request.request_id == 0) request.request_id = next_request_id();
+  if (tuning_writer_.write(request) < 0) return std::nullopt;
+  std::optional<isa_v1_TuningResult> result;
+  wait_for(tuning_result_reader_, participant_, timeout, [&](const isa_v1_TuningResult& r) {
+    if (r.client_id != client_id_ || r.request_id != request.request_id) return false;
+    result = r;
+    return true;
+  });
+  return result;
+}
+
+bool TestClient::claim_and_activate() {
+  const auto claimed = ownership(isa_v1_OWNERSHIP_CLAIM);
+  if (!claimed || claimed->owner_client_id != client_id_) return false;
+  const auto enabled = command(isa_v1_STATE_COMMAND_ENABLE);
+  const auto activated = command(isa_v1_STATE_COMMAND_ACTIVATE);
+  return enabled && enabled->code == isa_v1_RESULT_ACCEPTED && activated &&
+         activated->state_after == isa_v1_STATE_ACTIVE;
+}
+
+void TestClient::send_setpoint(double position_m, std::uint32_t actuator) {
+  isa_v1_Setpoint sp{};
+  sp.actuator_id = actuator;
+  sp.client_id = client_id_;
+  sp.sequence_number = ++setpoint_sequence_;
+  sp.position_m = position_m;
+  sp.use_generator = true;
+  setpoint_writer_.write(sp);
+}
+
+std::optional<isa_v1_Status> TestClient::wait_status(
+    std::chrono::milliseconds timeout, const std::function<bool(const isa_v1_Status&)>& pred) {
+  std::optional<isa_v1_Status> found;
+  wait_for(status_reader_, participant_, timeout, [&](const isa_v1_Status& s) {
+    if (s.actuator_id != kActuatorId || !pred(s)) return false;
+    found = s;
+    return true;
+  });
+  return found;
+}
+
+std::optional<isa_v1_Telemetry> TestClient::next_telemetry(std::chrono::milliseconds timeout) {
+  std::optional<isa_v1_Telemetry> found;
+  wait_for(telemetry_reader_, participant_, timeout, [&](const isa_v1_Telemetry& t) {
+    if (t.actuator_id != kActuatorId) return false;
+    found = t;
+    return true;
+  });
+  return found;
+}
+
+// ---- ServiceProcess -------------------------------------------------------------------------
+
+void ServiceProcess::SetUp() {
+  const std::string base = "/tmp/isa-service-test-" + std::to_string(getpid());
+  xml_path_ = base + ".xml";
+  config_path_ = base + ".yaml";
+  idl::test::write_loopback_config(xml_path_);
+  // One domain per test, from its name (domains 201..230; the in-process DDS tests use
+  // 1..200, the client and recorder tests 131..190), so tests run in parallel never meet.
+  const std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+  domain_ = static_cast<dds_domainid_t>(201 + std::hash<std::string>{}(name) % 30);
+  std::string yaml =
+      read_text_file(std::string(ISA_SOURCE_DIR) + "/service/config/isa-service.yaml");
+  ASSERT_FALSE(yaml.empty());
+  yaml =
+      std::regex_replace(yaml, std::regex("domain_id: 0"), "domain_id: " + std::to_string(domain_));
+  yaml = std::regex_replace(yaml, std::regex("priority: 80"), "priority: 0");
+  yaml = std::regex_replace(yaml, std::regex("lock_memory: true"), "lock_memory: false");
+  yaml = std::regex_replace(
+      yaml, std::regex("plant_parameters: default"),
+      "plant_parameters: " + std::string(ISA_SOURCE_DIR) + "/plant/config/isa-plant.yaml");
+  std::ofstream out(config_path_);
+  out << yaml;
+  ASSERT_TRUE(out.good());
+  setenv("CYCLONEDDS_URI", ("file://" + xml_path_).c_str(), 1);
+}
+
+void ServiceProcess::TearDown() {
+  if (pid_ > 0) {
+    kill(pid_, SIGKILL);
+    int status = 0;
+    waitpid(pid_, &status, 0);
+    pid_ = -1;
+  }
+  std::remove(xml_path_.c_str());
+  std::remove(config_path_.c_str());
+}
+
+void ServiceProcess::edit_config(const std::string& pattern, const std::string& replacement) {
+  const std::string yaml = read_text_file(config_path_);
+  const std::string edited = std::regex_replace(yaml, std::regex(pattern), replacement);
+  ASSERT_NE(edited, yaml) << "pattern not found: " << pattern;
+  std::ofstream(config_path_) << edited;
+}
+
+void ServiceProcess::start_service() {
+  pid_ = spawn({ISA_SERVICE_EXE, "--config", config_path_});
+  ASSERT_GT(pid_, 0);
+}
+
+std::optional<int> ServiceProcess::stop_service() {
+  if (kill(pid_, SIGTERM) != 0) return std::nullopt;
+  const std::optional<int> status = wait_exit(pid_, 20s);
+  if (status) pid_ = -1;
+  return status;
+}
+
+}  // namespace isa::test

@@ -1,0 +1,131 @@
+// Test support for the real isa-service process: a generated configuration on a private
+// loopback domain (one per test, from the test's name), the process spawned and always
+// stopped, and a client on the same domain that speaks the interface through the one QoS
+// table (claim, state commands, tuning, setpoints), waiting on waitsets rather than sleeping.
+#pragma once
+
+#include <gtest/gtest.h>
+#include <sys/types.h>
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "isa/idl/dds.hpp"
+
+namespace isa::test {
+
+using Clock = std::chrono::steady_clock;
+using namespace std::chrono_literals;
+
+inline constexpr std::uint32_t kActuatorId = 1;
+
+std::string read_text_file(const std::string& path);
+// Spawns argv with the current environment; the pid, or -1.
+pid_t spawn(const std::vector<std::string>& args);
+// Waits for the child to exit, up to `timeout`; its wait status, or nullopt on timeout.
+std::optional<int> wait_exit(pid_t pid, std::chrono::milliseconds timeout);
+std::int64_t monotonic_ns();
+
+// Waits on a waitset for samples of `reader`, calling pred on each valid one until it
+// returns true; false on timeout.
+template <class T, class Pred>
+bool wait_for(idl::Reader<T>& reader, const idl::Participant& participant,
+              std::chrono::milliseconds timeout, Pred&& pred) {
+  idl::WaitSet waitset(participant);
+  const dds_entity_t condition =
+      idl::check(dds_create_readcondition(reader.handle(), DDS_ANY_STATE), "readcondition");
+  waitset.attach(condition, 1);
+  const auto deadline = Clock::now() + timeout;
+  bool found = false;
+  while (!found && Clock::now() < deadline) {
+    const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - Clock::now());
+    waitset.wait(left.count());
+    while (!found && reader.take() > 0) {
+      reader.for_each_valid([&](const T& sample, const dds_sample_info_t&) {
+        if (!found && pred(sample)) found = true;
+      });
+    }
+  }
+  dds_delete(condition);
+  return found;
+}
+
+// One client of the service: its own participant, every endpoint it needs, matched.
+class TestClient {
+ public:
+  TestClient(dds_domainid_t domain, std::uint64_t client_id, std::string name);
+
+  // Waits until the service's endpoints have matched ours; false on timeout.
+  bool connect(std::chrono::milliseconds timeout);
+  // Claim / release; the OwnershipStatus that answered this request (nullopt: no answer).
+  std::optional<isa_v1_OwnershipStatus> ownership(isa_v1_OwnershipAction action,
+                                                  std::uint32_t actuator = kActuatorId);
+  // A state command and its result (nullopt: no result within the timeout).
+  std::optional<isa_v1_StateCommandResult> command(isa_v1_StateCommandKind kind,
+                                                   std::uint32_t actuator = kActuatorId,
+                                                   std::optional<std::uint64_t> request_id = {},
+                                                   std::chrono::milliseconds timeout = 10s);
+  std::optional<isa_v1_TuningResult> tune(isa_v1_TuningRequest request,
+                                          std::chrono::milliseconds timeout = 10s);
+  // Claim, enable, activate: true when ACTIVE.
+  bool claim_and_activate();
+  void send_setpoint(double position_m, std::uint32_t actuator = kActuatorId);
+  // The next Status of the actuator that satisfies pred.
+  std::optional<isa_v1_Status> wait_status(std::chrono::milliseconds timeout,
+                                           const std::function<bool(const isa_v1_Status&)>& pred);
+  // The next telemetry sample of the actuator.
+  std::optional<isa_v1_Telemetry> next_telemetry(std::chrono::milliseconds timeout);
+
+  std::uint64_t client_id() const { return client_id_; }
+  std::uint64_t next_request_id() { return ++request_id_; }
+  idl::Participant& participant() { return participant_; }
+  idl::Writer<isa_v1_Setpoint>& setpoint_writer() { return setpoint_writer_; }
+
+ private:
+  std::uint64_t client_id_;
+  std::string name_;
+  std::uint64_t request_id_ = 0;
+  std::uint64_t setpoint_sequence_ = 0;
+  idl::Participant participant_;
+  idl::Topic<isa_v1_Status> status_topic_{participant_};
+  idl::Topic<isa_v1_Telemetry> telemetry_topic_{participant_};
+  idl::Topic<isa_v1_StateCommand> command_topic_{participant_};
+  idl::Topic<isa_v1_StateCommandResult> result_topic_{participant_};
+  idl::Topic<isa_v1_Setpoint> setpoint_topic_{participant_};
+  idl::Topic<isa_v1_TuningRequest> tuning_topic_{participant_};
+  idl::Topic<isa_v1_TuningResult> tuning_result_topic_{participant_};
+  idl::Topic<isa_v1_OwnershipRequest> ownership_topic_{participant_};
+  idl::Topic<isa_v1_OwnershipStatus> ownership_status_topic_{participant_};
+  idl::Reader<isa_v1_Status> status_reader_{participant_, status_topic_, 16};
+  idl::Reader<isa_v1_Telemetry> telemetry_reader_{participant_, telemetry_topic_, 64};
+  idl::Reader<isa_v1_StateCommandResult> result_reader_{participant_, result_topic_, 16};
+  idl::Reader<isa_v1_TuningResult> tuning_result_reader_{participant_, tuning_result_topic_, 16};
+  idl::Reader<isa_v1_OwnershipStatus> ownership_status_reader_{participant_,
+                                                               ownership_status_topic_, 16};
+  idl::Writer<isa_v1_StateCommand> command_writer_{participant_, command_topic_};
+  idl::Writer<isa_v1_Setpoint> setpoint_writer_{participant_, setpoint_topic_};
+  idl::Writer<isa_v1_TuningRequest> tuning_writer_{participant_, tuning_topic_};
+  idl::Writer<isa_v1_OwnershipRequest> ownership_writer_{participant_, ownership_topic_};
+};
+
+class ServiceProcess : public ::testing::Test {
+ protected:
+  void SetUp() override;
+  void TearDown() override;
+
+  // Edits the generated configuration (before start_service()).
+  void edit_config(const std::string& pattern, const std::string& replacement);
+  void start_service();
+  // SIGTERM and the exit status (nullopt: it did not exit in time).
+  std::optional<int> stop_service();
+
+  std::string xml_path_, config_path_;
+  dds_domainid_t domain_ = 0;
+  pid_t pid_ = -1;
+};
+
+}  // namespace isa::test
