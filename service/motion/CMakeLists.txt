@@ -1,1 +1,11 @@
 # isa::motion: motion commands, setpoint interpolation and the demand pipeline.
+isa_add_library(motion
+  SOURCES
+    src/motion_spec.cpp
+    src/setpoint_interpolator.cpp
+    src/sine_profile.cpp
+    src/frequency_response.cpp
+    src/stopping.cpp
+    src/motion_runner.cpp
+    src/demand_pipeline.cpp
+  LINK isa::control isa::plant)

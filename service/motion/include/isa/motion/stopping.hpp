@@ -1,0 +1,51 @@
+// Braking to rest, and the stroke range demands are kept in.
+//
+// BrakeProfile: the shortest jerk-limited brake from a demand (x0, v0, a0): the jerk at +/-J
+// takes the acceleration to the peak deceleration -sgn(v0) A_p (A_p <= D), holds it, and
+// takes it back to 0 exactly as the velocity reaches 0. With v >= 0 (the mirror otherwise):
+//   a0 >= -D: t2 = (v0 + a0^2/(2J) - D^2/J) / D at A_p = D; if that is negative the
+//             deceleration peaks below D: t2 = 0, A_p = sqrt(J v0 + a0^2/2);
+//   a0 < -D:  (braking harder than D already) t2 = (v0 - a0^2/(2J)) / D at A_p = D;
+//   phase 1 lasts |a0 + A_p| / J, phase 3 A_p / J.
+// When the brake is already too hard to stop without reversing (a0 < 0 and v0 < a0^2/(2J)),
+// the profile only takes the acceleration off; what is left is planned again from there.
+// Position, velocity and acceleration are continuous (from the demand it starts at), the jerk
+// is bang-bang as the trajectory generator's. Why not the trajectory generator itself: sent
+// to the rest position at these limits, it overshoots it and comes back (0.25 mm at 2 m/s^2
+// from 0.45 m/s; tests/motion), and a stop must never reverse.
+// RT-safe (closed form, no allocation).
+#pragma once
+
+#include <algorithm>
+#include <array>
+
+#include "isa/control/demand.hpp"
+
+namespace isa::motion {
+
+// Soft stroke limits: every demand is clamped to them. Positions from the retracted stop.
+struct SoftLimits {
+  double min_position_m = 0.005;
+  double max_position_m = 0.095;
+  double clamp(double position_m) const {
+    return std::clamp(position_m, min_position_m, max_position_m);
+  }
+};
+
+class BrakeProfile {
+ public:
+  // Plans from `state` (its jerk is ignored) with deceleration and jerk limits (> 0).
+  void plan(const control::Demand& state, double deceleration_m_s2, double jerk_m_s3);
+  // The demand `t_s` after the start; past the end, the end state.
+  control::Demand at(double t_s) const;
+  double duration_s() const { return times_[3]; }
+  // The state at the end: at rest, unless the profile only took the acceleration off.
+  const control::Demand& end() const { return knots_[3]; }
+
+ private:
+  std::array<double, 4> times_{};  // phase boundaries, times_[0] = 0
+  std::array<double, 3> jerks_{};
+  std::array<control::Demand, 4> knots_{};  // the state at each boundary
+};
+
+}  // namespace isa::motion
