@@ -1,6 +1,7 @@
 // A sweep in closed loop on the simulated plant (Table 4 sensors) with the state estimator
 // and the SMC, through the demand pipeline exactly as the service runs it: HOLD, ACTIVE, a
-// SWEEP measured against the estimated position. The result should look like the study's
+// SWEEP measured against the estimated position (what the service uses), and once more
+// against the plant's true position for comparison. The result should look like the study's
 // 1 mm frequency response: unity gain at low frequency and a -3 dB bandwidth near the
 // force-limited ceiling (README: 55.9 Hz with ideal sensors against the true position).
 #include <gtest/gtest.h>
@@ -8,6 +9,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <vector>
 
 #include "isa/control/sliding_mode_controller.hpp"
 #include "isa/control/state_estimator.hpp"
@@ -18,7 +20,15 @@
 namespace isa::motion {
 namespace {
 
-TEST(ClosedLoopSweep, SmcOnThePlantHasASensibleBandwidth) {
+// What the sweep measures the demand against.
+enum class Measured { kEstimate, kTruePosition };
+
+struct SweepResult {
+  std::vector<SweepPoint> points;
+  double bandwidth_Hz = 0.0;  // -3 dB, interpolated in log frequency
+};
+
+SweepResult closed_loop_sweep(Measured measured) {
   const plant::PlantParams params = plant::default_plant_params();
   plant::SimulatedPlant plant(params, 0.05);
   const control::NominalModel model(params);
@@ -37,7 +47,7 @@ TEST(ClosedLoopSweep, SmcOnThePlantHasASensibleBandwidth) {
   sweep.frequency_count = 14;
   sweep.settle_cycles = 5;
   sweep.measure_cycles = 5;
-  ASSERT_FALSE(validate(sweep, MotionBounds{}));
+  EXPECT_FALSE(validate(sweep, MotionBounds{}));
 
   std::int64_t now = 0;
   PipelineMode mode = PipelineMode::kOpenLoop;
@@ -49,10 +59,13 @@ TEST(ClosedLoopSweep, SmcOnThePlantHasASensibleBandwidth) {
       mode = k == 100 ? PipelineMode::kHold : PipelineMode::kActive;
       pipeline.enter(mode, estimate.position_m, 0.0);
       if (k == 1100) {
-        ASSERT_TRUE(pipeline.start_motion(sweep, 1));
+        EXPECT_TRUE(pipeline.start_motion(sweep, 1));
       }
     }
-    const DemandPipeline::Output& out = pipeline.step(now, dt, frame, estimate.position_m);
+    const double position_m = measured == Measured::kEstimate
+                                  ? estimate.position_m
+                                  : plant.state()[plant::kPistonPosition];
+    const DemandPipeline::Output& out = pipeline.step(now, dt, frame, position_m);
     if (mode == PipelineMode::kOpenLoop) {
       smc.reset(out.demand);
       plant.apply_valve_command(0.0);
@@ -62,30 +75,45 @@ TEST(ClosedLoopSweep, SmcOnThePlantHasASensibleBandwidth) {
     plant.advance();
     now += period_ns;
   }
-  ASSERT_EQ(pipeline.motion().phase(), MotionPhase::kCompleted);
-  const auto points = pipeline.motion().sweep_points();
-  ASSERT_EQ(points.size(), 14u);
-  double bandwidth_Hz = 0.0;
+  EXPECT_EQ(pipeline.motion().phase(), MotionPhase::kCompleted);
+  SweepResult result;
+  result.points.assign(pipeline.motion().sweep_points().begin(),
+                       pipeline.motion().sweep_points().end());
   const double half_power = 1.0 / std::sqrt(2.0);
-  for (std::size_t k = 0; k < points.size(); ++k) {
-    std::printf("%6.2f Hz  gain %.3f  phase %7.1f deg\n", points[k].frequency_Hz, points[k].gain,
-                points[k].phase_rad * 180 / std::numbers::pi);
-    if (bandwidth_Hz == 0.0 && k > 0 && points[k].gain < half_power) {
-      // Interpolated in log frequency between the points either side of -3 dB.
-      const SweepPoint& a = points[k - 1];
-      const SweepPoint& b = points[k];
+  for (std::size_t k = 1; k < result.points.size() && result.bandwidth_Hz == 0.0; ++k) {
+    const SweepPoint& a = result.points[k - 1];
+    const SweepPoint& b = result.points[k];
+    if (b.gain < half_power) {
       const double f = (a.gain - half_power) / (a.gain - b.gain);
-      bandwidth_Hz = a.frequency_Hz * std::pow(b.frequency_Hz / a.frequency_Hz, f);
+      result.bandwidth_Hz = a.frequency_Hz * std::pow(b.frequency_Hz / a.frequency_Hz, f);
     }
   }
-  std::printf("-3 dB bandwidth %.1f Hz, %.2f s simulated\n", bandwidth_Hz, now * 1e-9);
-  EXPECT_NEAR(points[0].gain, 1.0, 0.02);
-  EXPECT_GT(points[0].phase_rad, -5.0 * std::numbers::pi / 180);
-  EXPECT_LT(points[0].phase_rad, 1.0 * std::numbers::pi / 180);
-  EXPECT_GT(bandwidth_Hz, 35.0);
-  EXPECT_LT(bandwidth_Hz, 70.0);
-  // The phase falls with frequency.
-  EXPECT_LT(points.back().phase_rad, points[0].phase_rad - 0.5);
+  return result;
+}
+
+TEST(ClosedLoopSweep, SmcOnThePlantHasASensibleBandwidth) {
+  const SweepResult estimate = closed_loop_sweep(Measured::kEstimate);
+  const SweepResult truth = closed_loop_sweep(Measured::kTruePosition);
+  ASSERT_EQ(estimate.points.size(), 14u);
+  ASSERT_EQ(truth.points.size(), 14u);
+  std::printf("frequency   estimate: gain  phase     true position: gain  phase\n");
+  for (std::size_t k = 0; k < estimate.points.size(); ++k) {
+    const SweepPoint& e = estimate.points[k];
+    const SweepPoint& t = truth.points[k];
+    std::printf("%7.2f Hz            %.3f %7.1f deg                %.3f %7.1f deg\n",
+                e.frequency_Hz, e.gain, e.phase_rad * 180 / std::numbers::pi, t.gain,
+                t.phase_rad * 180 / std::numbers::pi);
+  }
+  std::printf("-3 dB bandwidth: %.1f Hz (estimate), %.1f Hz (true position)\n",
+              estimate.bandwidth_Hz, truth.bandwidth_Hz);
+  for (const SweepResult* r : {&estimate, &truth}) {
+    EXPECT_NEAR(r->points[0].gain, 1.0, 0.02);
+    EXPECT_GT(r->points[0].phase_rad, -5.0 * std::numbers::pi / 180);
+    EXPECT_LT(r->points[0].phase_rad, 1.0 * std::numbers::pi / 180);
+    EXPECT_GT(r->bandwidth_Hz, 35.0);
+    EXPECT_LT(r->bandwidth_Hz, 70.0);
+    EXPECT_LT(r->points.back().phase_rad, r->points[0].phase_rad - 0.5);  // phase falls
+  }
 }
 
 }  // namespace

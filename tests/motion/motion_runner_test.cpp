@@ -146,6 +146,14 @@ TEST_F(MotionRunnerTest, SineIsExactInTimeFadedInAndOutAndContinuous) {
   EXPECT_LT(continuity_.acceleration_m_s2(), 2e-3);
 }
 
+TEST_F(MotionRunnerTest, SineWithAStartTimeLongPastStartsNowFadedIn) {
+  for (int k = 0; k < 1000; ++k) cycle();
+  runner_.start(sine(10.0, 0.5, 1'000'000), 3);  // 99 ms ago
+  while (runner_.phase() != MotionPhase::kCompleted && now_ < 2'000'000'000) cycle();
+  EXPECT_EQ(runner_.phase(), MotionPhase::kCompleted);
+  EXPECT_LT(continuity_.velocity_m_s(), 1e-6);
+}
+
 TEST_F(MotionRunnerTest, SineAwayFromTheCentreFirstMovesThereThroughTheGenerator) {
   runner_.hold(control::Demand{0.02, 0, 0, 0}, 0.02);
   runner_.start(sine(20.0, 0.5, 0), 4);

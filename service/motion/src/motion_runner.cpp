@@ -130,7 +130,7 @@ void MotionRunner::complete() {
   set_phase(MotionPhase::kCompleted);
 }
 
-void MotionRunner::begin(std::int64_t now_ns, const control::Demand& from) {
+void MotionRunner::begin(std::int64_t now_ns, double dt_s, const control::Demand& from) {
   set_phase(MotionPhase::kRunning);
   switch (spec_.kind) {
     case MotionKind::kMoveTo:
@@ -146,8 +146,11 @@ void MotionRunner::begin(std::int64_t now_ns, const control::Demand& from) {
     case MotionKind::kSine:
     case MotionKind::kSweep:
       if (resting(from, spec_.centre_position_m)) {
+        // Phase zero exactly at the start time if it fell within the last period; one long
+        // past (a late command) would skip the fade-in, so the sine starts now instead.
+        const bool on_time = spec_.start_time_ns != 0 && now_ns - spec_.start_time_ns < to_ns(dt_s);
         output_ = from;
-        begin_oscillation(spec_.start_time_ns != 0 ? spec_.start_time_ns : now_ns);
+        begin_oscillation(on_time ? spec_.start_time_ns : now_ns);
       } else {
         hold(from, spec_.centre_position_m);
         oscillate_at_rest_ = true;
@@ -232,7 +235,7 @@ const control::Demand& MotionRunner::step(std::int64_t now_ns, double dt_s,
                                           const control::Demand& from,
                                           const plant::SensorFrame& frame,
                                           double measured_position_m) {
-  if (due(now_ns)) begin(now_ns, from);
+  if (due(now_ns)) begin(now_ns, dt_s, from);
   switch (drive_) {
     case Drive::kGenerator:
       output_ = generator_.step(target_m_, frame.supply_pressure_Pa, frame.return_pressure_Pa, dt_s)

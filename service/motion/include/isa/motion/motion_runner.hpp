@@ -24,7 +24,8 @@
 //           jerk limit), without reversing; a brake that would run past a soft limit is made
 //           just hard enough not to; completed at rest, then held by the generator.
 // A motion waits (WAITING) until its start time (the first cycle at or after it: times are
-// resolved to the loop period, except a sine's phase, which is computed at the exact time);
+// resolved to the loop period, except a sine's phase, which is computed at the exact time;
+// a start time already past when the command arrives means now);
 // then RUNNING, then COMPLETED or ABORTED. A new motion or abort() ends the current one
 // (ABORTED, with a static reason text), and a moving demand is braked to rest (the
 // configured stop deceleration) until the next one starts. Every phase change is queued as a
@@ -121,7 +122,7 @@ class MotionRunner {
  private:
   enum class Drive : std::uint8_t { kGenerator, kSine, kSweep, kBrake };
 
-  void begin(std::int64_t now_ns, const control::Demand& from);
+  void begin(std::int64_t now_ns, double dt_s, const control::Demand& from);
   void begin_oscillation(std::int64_t origin_ns);
   void set_phase(MotionPhase phase, const char* reason = "");
   void complete();
