@@ -96,6 +96,13 @@ TEST_F(MotionRunnerTest, MoveToReachesTheTargetWithinItsOwnLimits) {
   for (int k = 0; k < 1000; ++k) EXPECT_NEAR(cycle().position_m, 0.08, 1e-6);
 }
 
+TEST_F(MotionRunnerTest, MoveToWhereItAlreadyIsCompletesAtOnce) {
+  runner_.start(move_to(0.05, 0, 0, 0), 8);
+  cycle();
+  EXPECT_EQ(runner_.phase(), MotionPhase::kCompleted);
+  EXPECT_EQ(runner_.output().position_m, 0.05);
+}
+
 TEST_F(MotionRunnerTest, StartsAtTheFirstCycleAtOrAfterItsStartTime) {
   for (int k = 0; k < 100; ++k) cycle();
   const std::int64_t start = now_ + 5 * kPeriodNs + 37'000;  // between two cycles

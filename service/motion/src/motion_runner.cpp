@@ -238,8 +238,13 @@ const control::Demand& MotionRunner::step(std::int64_t now_ns, double dt_s,
   if (due(now_ns)) begin(now_ns, dt_s, from);
   switch (drive_) {
     case Drive::kGenerator:
-      output_ = generator_.step(target_m_, frame.supply_pressure_Pa, frame.return_pressure_Pa, dt_s)
-                    .demand;
+      // Exactly at rest on the target (most of HOLD), the generator would stay there.
+      if (output_.position_m != target_m_ || output_.velocity_m_s != 0.0 ||
+          output_.acceleration_m_s2 != 0.0 || output_.jerk_m_s3 != 0.0) {
+        output_ =
+            generator_.step(target_m_, frame.supply_pressure_Pa, frame.return_pressure_Pa, dt_s)
+                .demand;
+      }
       if (resting(output_, target_m_)) {
         if (oscillate_at_rest_) begin_oscillation(now_ns);
         if (complete_at_rest_ && phase_ == MotionPhase::kRunning) complete();
