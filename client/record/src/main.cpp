@@ -1,11 +1,16 @@
 // isa-record: records the Telemetry of one, several or all actuators of a DDS domain to CSV,
-// with the provenance from their Status (client/record/README.md).
+// with the provenance from their Status (client/record/README.md). DDS through isa::client:
+// its TelemetrySubscription (waitset, batches, interrupt()) and the Client's latest Status
+// per actuator.
 #include <pthread.h>
 #include <signal.h>
 
 #include <CLI/CLI.hpp>
+#include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <exception>
 #include <filesystem>
@@ -14,7 +19,8 @@
 #include <thread>
 #include <vector>
 
-#include "dds_subscription.hpp"
+#include "isa/client/client.hpp"
+#include "isa/client/telemetry_subscription.hpp"
 #include "isa/record/recorder.hpp"
 
 namespace {
@@ -23,8 +29,19 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
 constexpr int kExitError = 1;
-// The longest wait on the waitset: the period of the status-wait, flush and duration checks.
+// The longest wait on the waitset: the period of the Status, flush and duration checks.
 constexpr std::int64_t kPollInterval_ns = 100'000'000;
+constexpr const char kClientName[] = "isa-record";
+
+// Flags that take a non-negative number: "-1 is outside [0, inf)".
+const CLI::Validator kNonNegative(
+    [](std::string& text) {
+      char* end = nullptr;
+      const double value = std::strtod(text.c_str(), &end);
+      if (end == text.c_str() || *end != '\0') return text + " is not a number";
+      return value >= 0 && std::isfinite(value) ? std::string() : text + " is outside [0, inf)";
+    },
+    "NUMBER >= 0");
 
 std::int64_t now_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch())
@@ -93,11 +110,11 @@ int main(int argc, char** argv) {
                  "directory (existing, or ending in '/') or file-name prefix of the CSV files")
       ->capture_default_str();
   app.add_option("--duration-s", duration_s, "how long to record [s] (0: until SIGINT/SIGTERM)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegative);
   app.add_option("--rotate-mb", rotate_mb, "start a new file before one grows past this [MB]")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegative);
   app.add_option("--rotate-s", rotate_s, "start a new file when one is this old [s]")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegative);
   app.add_flag("--quiet", quiet, "print nothing but errors (no start line, no summary)");
   app.set_version_flag("--version", std::string("isa-record ") + ISA_VERSION);
   CLI11_PARSE(app, argc, argv);
@@ -119,12 +136,15 @@ int main(int argc, char** argv) {
         std::string("isa-record ") + ISA_VERSION + " (git " + ISA_GIT_REVISION + ")";
     options.info.start_time_utc = utc_now("%Y-%m-%dT%H:%M:%SZ");
     isa::record::Recorder recorder(options, requested);
-    isa::record::DdsSubscription subscription(domain);
+    isa::client::Client client(domain, kClientName);
+    isa::client::TelemetrySubscription telemetry(client, actuator_ids);
 
-    std::thread signal_thread([&subscription, signals] {
+    std::atomic<bool> stop_requested{false};
+    std::thread signal_thread([&telemetry, &stop_requested, signals] {
       int received = 0;
       sigwait(&signals, &received);
-      subscription.stop();
+      stop_requested.store(true);
+      telemetry.interrupt();
     });
     if (!quiet)
       std::fprintf(stderr, "isa-record: domain %d, %s, files %s*.csv\n", domain,
@@ -135,23 +155,23 @@ int main(int argc, char** argv) {
     const std::int64_t end_ns =
         duration_s > 0 ? start_ns + static_cast<std::int64_t>(duration_s * 1e9) : INT64_MAX;
     // Status first in each batch, so the provenance of new actuators is known when their
-    // telemetry is written.
+    // telemetry is written; then every telemetry sample waiting.
     auto take_batch = [&] {
-      subscription.take_status(
-          [&](const isa_v1_Status& status) { recorder.on_status(status, now_ns()); });
-      subscription.take_telemetry(
-          [&](const isa_v1_Telemetry& sample) { recorder.on_telemetry(sample, now_ns()); });
+      for (const isa::client::ActuatorInfo& actuator : client.actuators())
+        recorder.on_status(actuator.status, now_ns());
+      for (auto batch = telemetry.take(); !batch.empty(); batch = telemetry.take())
+        for (const isa_v1_Telemetry& sample : batch) recorder.on_telemetry(sample, now_ns());
       recorder.poll(now_ns());
     };
-    for (std::int64_t now = start_ns; !subscription.stopped() && now < end_ns; now = now_ns()) {
-      subscription.wait(std::min(kPollInterval_ns, end_ns - now));
+    for (std::int64_t now = start_ns; !stop_requested.load() && now < end_ns; now = now_ns()) {
+      telemetry.wait(std::chrono::nanoseconds(std::min(kPollInterval_ns, end_ns - now)));
       take_batch();
     }
     take_batch();  // what arrived with the stop
     recorder.finish(now_ns());
 
     // Wake the signal thread if no signal came (the duration ended).
-    if (!subscription.stopped()) pthread_kill(signal_thread.native_handle(), SIGTERM);
+    if (!stop_requested.load()) pthread_kill(signal_thread.native_handle(), SIGTERM);
     signal_thread.join();
     if (!quiet) print_summary(recorder.summary(), requested);
   } catch (const std::exception& e) {
