@@ -147,7 +147,7 @@ class MotionRunner {
   // What produces the demand now.
   Drive drive_ = Drive::kGenerator;
   double target_m_ = 0.0;           // generator drive
-  bool complete_at_rest_ = false;   // a MOVE_TO / STOP completes when the generator rests
+  bool complete_at_rest_ = false;   // a MOVE_TO / STOP completes at rest (generator, brake)
   bool oscillate_at_rest_ = false;  // a SINE / SWEEP approaching its centre
   std::int64_t origin_ns_ = 0;      // the sine segment's t = 0
   std::int64_t length_ns_ = 0;      // the segment's length (0: endless)
