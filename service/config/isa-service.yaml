@@ -24,7 +24,7 @@ actuators:
     backend: simulated            # simulated | hardware
     plant_parameters: default     # a plant parameter file, relative to this file, or
                                   # "default" ($ISA_PLANT_PARAMS, else the installed copy)
-    safe_state: hold              # in FAULT: hold | null | retract
+    safe_state: hold              # in FAULT: hold | valve_null | retract
     tuning:
       controller: sliding_mode    # sliding_mode | linear (switchable in DISABLED or HOLD)
       demand_source: constrained_trajectory  # raw | linear_filter | constrained_trajectory

@@ -116,7 +116,7 @@ TEST(ServiceConfig, WordsMustBeListed) {
   EXPECT_PROBLEM(edited("backend: simulated", "backend: simulted"),
                  "actuators[0].backend = 'simulted' is not one of: simulated, hardware");
   EXPECT_PROBLEM(edited("safe_state: hold", "safe_state: park"),
-                 "actuators[0].safe_state = 'park' is not one of: hold, null, retract");
+                 "actuators[0].safe_state = 'park' is not one of: hold, valve_null, retract");
   EXPECT_PROBLEM(edited("controller: sliding_mode", "controller: pid"),
                  "actuators[0].tuning.controller = 'pid' is not one of: sliding_mode, linear");
   EXPECT_PROBLEM(edited("demand_source: constrained_trajectory", "demand_source: 2"),
@@ -234,7 +234,7 @@ TEST(ServiceConfig, WrongStructureNamesTheKeyAndWhatWasExpected) {
   EXPECT_PROBLEM(edited("    name: rig", "    name: [rig]"),
                  "actuators[0].name must be a text, not a list");
   EXPECT_PROBLEM(edited("    safe_state: hold", "    safe_state: {a: 1}"),
-                 "actuators[0].safe_state = '<a map>' is not one of: hold, null, retract");
+                 "actuators[0].safe_state = '<a map>' is not one of: hold, valve_null, retract");
   // Whole sections missing (yaml-cpp used to throw a raw "invalid node" here).
   EXPECT_PROBLEM("actuators:\n  - 5\n", "dds is missing (expected a section)");
   EXPECT_PROBLEM("actuators:\n  - 5\n", "rt is missing (expected a section)");

@@ -32,7 +32,10 @@ Actuator::Actuator(const service::ActuatorConfig& config, const service::RtOptio
       linear_(model_, config.tuning.linear),
       selector_(model_, smc_, linear_, config.tuning.controller,
                 control::ControllerSelector::Params{}),
-      shaper_(model_, control::DemandShaper::Params{}, config.tuning.demand_source) {
+      shaper_(model_, control::DemandShaper::Params{}, config.tuning.demand_source),
+      monitor_(config.supervision, config.plant, rt.period_s),
+      retract_spool_m_(
+          supervision::retract_spool_command_m(config.supervision, config.plant.valve)) {
   shaper_.reset(plant_.sensor_frame().piston_position_m);
 }
 
@@ -49,7 +52,13 @@ void Actuator::apply(const ActiveTuning& tuning) {
 }
 
 void Actuator::enter(const ModeCommand& mode, const control::StateEstimate& estimate) {
-  const bool was_closed = service::loop_closed(mode_.state);
+  const bool was_closed = service::loop_closed(mode_.state) && !fault_latched_;
+  if (mode_.state == service::State::kFault && mode.state == service::State::kDisabled) {
+    // RESET succeeded (the DDS side checked no cause is present): start afresh.
+    fault_latched_ = false;
+    latched_faults_ = 0;
+    monitor_.reset();
+  }
   switch (mode.state) {
     case service::State::kHold:
       if (was_closed) {
@@ -76,9 +85,52 @@ void Actuator::enter(const ModeCommand& mode, const control::StateEstimate& esti
   mode_ = mode;
 }
 
+double Actuator::close_loop(double target_m, const plant::SensorFrame& frame,
+                            const control::StateEstimate& estimate, double dt,
+                            std::uint32_t& limit_flags) {
+  const double clamped = clamp_to_soft_limits(target_m);
+  if (clamped != target_m) limit_flags |= service::bit(service::LimitFlag::kSoftStroke);
+  const control::Demand& demand = shaper_.step(clamped, frame, dt);
+  const double spool_m = selector_.step(frame, estimate, demand, dt).spool_demand_m;
+  const bool saturated = selector_.kind() == control::ControllerKind::kSlidingMode
+                             ? selector_.smc_output().spool_saturated
+                             : selector_.linear_output().spool_saturated;
+  if (saturated) limit_flags |= service::bit(service::LimitFlag::kSpoolSaturated);
+  at_rest_ = std::abs(demand.velocity_m_s) < kRestVelocity_m_s &&
+             std::abs(demand.acceleration_m_s2) < kRestAcceleration_m_s2 &&
+             std::abs(demand.position_m - clamped) < kRestPosition_m;
+  return spool_m;
+}
+
+void Actuator::latch_fault(service::FaultSet faults, const control::StateEstimate& estimate) {
+  const bool was_closed = service::loop_closed(mode_.state);
+  latched_faults_ |= faults;
+  if (fault_latched_) return;
+  fault_latched_ = true;
+  // "hold" closes the loop on where the piston is (not on the demand: a following error
+  // would carry on), and only if the loop was closed when the fault came.
+  hold_in_fault_ = was_closed;
+  hold_position_m_ = clamp_to_soft_limits(estimate.position_m);
+  shaper_.reset(hold_position_m_);
+}
+
+double Actuator::safe_command(const plant::SensorFrame& frame,
+                              const control::StateEstimate& estimate, double dt,
+                              std::uint32_t& limit_flags) {
+  switch (supervision::safe_action(config_.safe_state, latched_faults_)) {
+    case supervision::SafeAction::kHoldPosition:
+      if (hold_in_fault_) return close_loop(hold_position_m_, frame, estimate, dt, limit_flags);
+      return 0.0;
+    case supervision::SafeAction::kRetract:
+      return retract_spool_m_;
+    case supervision::SafeAction::kNullSpool:
+      break;
+  }
+  return 0.0;
+}
+
 void Actuator::step(const rt::CycleInfo& info, service::FaultSet loop_faults,
                     TelemetrySample* telemetry) {
-  const service::FaultSet faults = loop_faults;
   const plant::SensorFrame frame = plant_.sensor_frame();  // a copy: advance() overwrites it
   const double dt = static_cast<double>(info.periods) * period_s_;
   const control::StateEstimate estimate = estimator_.step(frame, dt);
@@ -90,9 +142,12 @@ void Actuator::step(const rt::CycleInfo& info, service::FaultSet loop_faults,
   TuningCommand tuning;
   if (tuning_in.read_new(tuning)) apply(tuning.tuning);
 
-  bool at_rest = false;
+  at_rest_ = false;
   std::uint32_t limit_flags = 0;
-  if (service::loop_closed(mode_.state)) {
+  if (fault_latched_) {
+    // The safe state at once, without waiting for the DDS side to confirm FAULT.
+    spool_command_m_ = safe_command(frame, estimate, dt, limit_flags);
+  } else if (service::loop_closed(mode_.state)) {
     double target = hold_position_m_;
     if (mode_.state == service::State::kActive && setpoint_.valid &&
         setpoint_.epoch == mode_.epoch) {
@@ -100,22 +155,20 @@ void Actuator::step(const rt::CycleInfo& info, service::FaultSet loop_faults,
     } else if (mode_.state == service::State::kStopping) {
       target = stop_target_m_;
     }
-    const double clamped = clamp_to_soft_limits(target);
-    if (clamped != target) limit_flags |= service::bit(service::LimitFlag::kSoftStroke);
-    const control::Demand& demand = shaper_.step(clamped, frame, dt);
-    spool_command_m_ = selector_.step(frame, estimate, demand, dt).spool_demand_m;
-    const bool saturated = selector_.kind() == control::ControllerKind::kSlidingMode
-                               ? selector_.smc_output().spool_saturated
-                               : selector_.linear_output().spool_saturated;
-    if (saturated) limit_flags |= service::bit(service::LimitFlag::kSpoolSaturated);
-    at_rest = std::abs(demand.velocity_m_s) < kRestVelocity_m_s &&
-              std::abs(demand.acceleration_m_s2) < kRestAcceleration_m_s2 &&
-              std::abs(demand.position_m - clamped) < kRestPosition_m;
+    spool_command_m_ = close_loop(target, frame, estimate, dt, limit_flags);
   } else {
-    // INIT, DISABLED, FAULT: valve at null; the demand follows the piston so that HOLD
-    // starts where it stands.
+    // INIT, DISABLED: valve at null; the demand follows the piston so that HOLD starts where
+    // it stands.
     shaper_.reset(estimate.position_m);
     spool_command_m_ = 0.0;
+  }
+  const service::FaultSet faults =
+      monitor_.step(frame, estimate, shaper_.output(), spool_command_m_,
+                    service::loop_closed(mode_.state) && !fault_latched_, dt) |
+      loop_faults;
+  if (faults != 0) {
+    latch_fault(faults, estimate);
+    if (!std::isfinite(spool_command_m_)) spool_command_m_ = 0.0;
   }
 
   plant_.apply_valve_command(spool_command_m_);
@@ -135,7 +188,7 @@ void Actuator::step(const rt::CycleInfo& info, service::FaultSet loop_faults,
     telemetry->state = mode_.state;
     telemetry->limit_flags = limit_flags;
     telemetry->active_faults = faults;
-    feedback_out.write(RtFeedback{mode_.epoch, at_rest, estimate.position_m, faults});
+    feedback_out.write(RtFeedback{mode_.epoch, at_rest_, estimate.position_m, faults});
   }
 }
 

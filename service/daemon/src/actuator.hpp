@@ -27,6 +27,8 @@
 #include "isa/service/fault.hpp"
 #include "isa/service/service_config.hpp"
 #include "isa/service/state_machine.hpp"
+#include "isa/supervision/fault_monitor.hpp"
+#include "isa/supervision/safe_action.hpp"
 #include "tuning.hpp"
 
 namespace isa::daemon {
@@ -91,6 +93,8 @@ class Actuator {
   void apply_valve_null() { plant_.apply_valve_command(0.0); }
 
   const service::ActuatorConfig& config() const { return config_; }
+  // The simulated backend, for fault injection in tests; not while the RT loop runs.
+  plant::SimulatedPlant& simulated_plant() { return plant_; }
   // The controllers' nominal model (non-RT users: tuning validation and design).
   const control::NominalModel& model() const { return model_; }
 
@@ -102,6 +106,13 @@ class Actuator {
  private:
   void enter(const ModeCommand& mode, const control::StateEstimate& estimate);
   void apply(const ActiveTuning& tuning);
+  // One closed-loop period towards target_m (clamped to the soft limits): the spool command.
+  double close_loop(double target_m, const plant::SensorFrame& frame,
+                    const control::StateEstimate& estimate, double dt, std::uint32_t& limit_flags);
+  // The first fault latches the safe state here, before the DDS side has seen it.
+  void latch_fault(service::FaultSet faults, const control::StateEstimate& estimate);
+  double safe_command(const plant::SensorFrame& frame, const control::StateEstimate& estimate,
+                      double dt, std::uint32_t& limit_flags);
   double clamp_to_soft_limits(double position_m) const;
 
   const service::ActuatorConfig& config_;
@@ -113,11 +124,18 @@ class Actuator {
   control::LinearController linear_;
   control::ControllerSelector selector_;
   control::DemandShaper shaper_;
+  supervision::FaultMonitor monitor_;
+  double retract_spool_m_;
   ModeCommand mode_{};
   SetpointCommand setpoint_{};
   double hold_position_m_ = 0.0;
   double stop_target_m_ = 0.0;
   double spool_command_m_ = 0.0;
+  bool at_rest_ = false;
+  // Set by the first fault, cleared by the FAULT -> DISABLED of a successful RESET.
+  bool fault_latched_ = false;
+  bool hold_in_fault_ = false;  // the loop was closed when the fault came
+  service::FaultSet latched_faults_ = 0;
   std::uint64_t telemetry_sequence_ = 0;
 };
 

@@ -33,7 +33,8 @@ enum class BackendKind : int {
 enum class SafeState : int {
   kHold = 0,     // "hold": loop closed on the position at the fault; where the fault makes the
                  // loop unusable (a sensor, the estimator, the controller) it falls back to null
-  kNull = 1,     // "null": spool at null, the piston locked by the closed valve
+  kNull = 1,     // "valve_null": spool at null, the piston locked by the closed valve (not
+                 // spelt "null": YAML reads a bare null as "no value")
   kRetract = 2,  // "retract": a small fixed spool opening that retracts the piston to its stop
 };
 

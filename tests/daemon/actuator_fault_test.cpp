@@ -1,0 +1,110 @@
+// The RT half of an actuator stepped in simulated time (no loop, no DDS): a supply-pressure
+// loss while ACTIVE is latched by the RT side itself, which applies the configured safe
+// state at once (hold, valve_null or retract), and a reset after the cause is gone starts afresh.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "actuator.hpp"
+#include "isa/service/service_config.hpp"
+
+namespace isa::daemon {
+namespace {
+
+std::string sample_config(const std::string& safe_state) {
+  std::ifstream in(std::string(ISA_SOURCE_DIR) + "/service/config/isa-service.yaml");
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string yaml =
+      std::regex_replace(text.str(), std::regex("safe_state: hold"), "safe_state: " + safe_state);
+  return std::regex_replace(
+      yaml, std::regex("plant_parameters: default"),
+      "plant_parameters: " + std::string(ISA_SOURCE_DIR) + "/plant/config/isa-plant.yaml");
+}
+
+class ActuatorFault : public ::testing::TestWithParam<const char*> {
+ protected:
+  ActuatorFault()
+      : config_(service::parse_service_config(sample_config(GetParam()), "test", ".")),
+        actuator_(config_.actuators.at(0), config_.rt) {}
+
+  // Steps `seconds` of simulated time; the last telemetry sample.
+  TelemetrySample run(double seconds) {
+    TelemetrySample sample;
+    const auto cycles = static_cast<int>(std::lround(seconds / config_.rt.period_s));
+    for (int i = 0; i < cycles; ++i) {
+      rt::CycleInfo info;
+      info.cycle = ++cycle_;
+      info.scheduled_ns = static_cast<std::int64_t>(cycle_) * 100'000;
+      actuator_.step(info, 0, &sample);
+      if (sample.active_faults != 0 && fault_cycle_ == 0) fault_cycle_ = cycle_;
+    }
+    return sample;
+  }
+  void mode(service::State state) { actuator_.mode_in.write(ModeCommand{state, ++epoch_, 2.0}); }
+
+  service::ServiceConfig config_;
+  Actuator actuator_;
+  std::uint64_t cycle_ = 0;
+  std::uint64_t epoch_ = 0;
+  std::uint64_t fault_cycle_ = 0;
+};
+
+TEST_P(ActuatorFault, SupplyLossLatchesTheSafeStateAtOnceAndResetStartsAfresh) {
+  const std::string safe_state = GetParam();
+  mode(service::State::kDisabled);
+  run(0.01);
+  mode(service::State::kHold);
+  run(0.1);
+  mode(service::State::kActive);
+  actuator_.setpoint_in.write(SetpointCommand{0.055, epoch_, true});
+  const TelemetrySample before = run(0.3);
+  ASSERT_EQ(before.active_faults, 0u);
+  ASSERT_NEAR(before.estimate.position_m, 0.055, 1e-4);
+
+  const std::uint64_t drop_cycle = cycle_;
+  actuator_.simulated_plant().set_supply_pressure(20e5);
+  const TelemetrySample after = run(0.05);
+  ASSERT_NE(after.active_faults & service::bit(service::Fault::kSupplyPressureLoss), 0u);
+  // Detected after supply_pressure_loss_time_s (20 ms) of low readings; the reading itself
+  // follows the supply through the sensor model, so allow a few ms for it to fall.
+  const double detected_after_s = static_cast<double>(fault_cycle_ - drop_cycle) * 1e-4;
+  EXPECT_GE(detected_after_s, 0.020);
+  EXPECT_LE(detected_after_s, 0.025);
+  const double range_m = config_.actuators[0].plant.valve.spool_range_m;
+  if (safe_state == "valve_null") {
+    EXPECT_EQ(after.spool_command_m, 0.0);
+  } else if (safe_state == "retract") {
+    EXPECT_NEAR(after.spool_command_m,
+                -config_.actuators[0].supervision.retract_spool_fraction * range_m, 1e-12);
+  } else {
+    // hold: the loop stays closed on the position at the fault (the demand is there).
+    EXPECT_NEAR(after.demand.position_m, after.estimate.position_m, 2e-3);
+    EXPECT_NE(after.spool_command_m, 0.0);
+  }
+
+  // The DDS side confirms FAULT; the cause goes; RESET (FAULT -> DISABLED): valve at null.
+  mode(service::State::kFault);
+  run(0.01);
+  actuator_.simulated_plant().set_supply_pressure(
+      config_.actuators[0].plant.fluid.supply_pressure_Pa);
+  const TelemetrySample recovered = run(0.05);
+  EXPECT_EQ(recovered.active_faults, 0u);
+  mode(service::State::kDisabled);
+  const TelemetrySample reset = run(0.01);
+  EXPECT_EQ(reset.spool_command_m, 0.0);
+  EXPECT_EQ(reset.active_faults, 0u);
+  mode(service::State::kHold);
+  const TelemetrySample holding = run(0.1);
+  EXPECT_EQ(holding.active_faults, 0u);
+  EXPECT_NEAR(holding.demand.position_m, holding.estimate.position_m, 1e-3);
+}
+
+INSTANTIATE_TEST_SUITE_P(SafeStates, ActuatorFault,
+                         ::testing::Values("hold", "valve_null", "retract"));
+
+}  // namespace
+}  // namespace isa::daemon
