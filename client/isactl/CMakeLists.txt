@@ -1,1 +1,20 @@
-# isactl: the command-line client.
+# isactl: the command-line client, on isa::client. isactl_core holds everything but main() so
+# the tests can check its argument conversions and step-response analysis.
+find_package(CLI11 REQUIRED)
+
+add_library(isactl_core STATIC
+  src/arguments.cpp
+  src/json.cpp
+  src/output.cpp
+  src/step_parser.cpp
+  src/step_response.cpp
+  src/commands.cpp
+  src/motion_commands.cpp
+  src/watch.cpp)
+target_include_directories(isactl_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# isa::sim for the step metrics and the sweep's bandwidth (the library itself stays DDS-only).
+target_link_libraries(isactl_core PUBLIC isa::client isa::sim CLI11::CLI11)
+
+add_executable(isactl src/main.cpp)
+target_link_libraries(isactl PRIVATE isactl_core)
+install(TARGETS isactl RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -27,11 +27,11 @@ TimeoutError no_answer(const std::string& what, std::uint64_t request_id,
   return TimeoutError(what + text);
 }
 
-Client::Impl::Impl(const ClientOptions& options)
-    : participant(options.domain),
-      client_id(options.client_id != 0 ? options.client_id : random_client_id()),
-      name(options.name.empty() ? default_client_name("isa-client") : options.name),
-      domain(options.domain),
+Client::Impl::Impl(dds_domainid_t domain_id, std::string client_name, std::uint64_t id)
+    : participant(domain_id),
+      client_id(id != 0 ? id : random_client_id()),
+      name(client_name.empty() ? default_client_name("isa-client") : std::move(client_name)),
+      domain(domain_id),
       status_topic(participant),
       status_reader(participant, status_topic, kStatusBatch),
       status_wait(participant, status_reader.handle()),
@@ -74,7 +74,8 @@ isa_v1_Status Client::Impl::require_actuator(std::uint32_t actuator_id,
   return *status;
 }
 
-Client::Client(const ClientOptions& options) : impl_(std::make_unique<Impl>(options)) {}
+Client::Client(dds_domainid_t domain, std::string name, std::uint64_t client_id)
+    : impl_(std::make_unique<Impl>(domain, std::move(name), client_id)) {}
 Client::~Client() = default;
 
 std::uint64_t Client::client_id() const {

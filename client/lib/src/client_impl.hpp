@@ -25,7 +25,7 @@ using TuningChannel = RequestChannel<isa_v1_TuningRequest, isa_v1_TuningResult, 
 using MotionChannel = RequestChannel<isa_v1_MotionCommand, isa_v1_MotionResult, MotionResult>;
 
 struct Client::Impl {
-  explicit Impl(const ClientOptions& options);
+  Impl(dds_domainid_t domain, std::string name, std::uint64_t client_id);
 
   // Takes the Status / OwnershipStatus samples that arrived into the caches; an instance
   // that is no longer alive (its service went away) leaves the Status cache.

@@ -1,16 +1,13 @@
-// A bounded IDL string (char[N+1], NUL-terminated by the sender, or not: never trusted) as text.
+// Bounded IDL strings: reading them is isa::client::text_of (text.hpp); writing them here.
 #pragma once
 
+#include <algorithm>
 #include <cstring>
-#include <string>
 #include <string_view>
 
-namespace isa::client {
+#include "isa/client/text.hpp"
 
-template <std::size_t N>
-std::string text_of(const char (&field)[N]) {
-  return std::string(field, strnlen(field, N));
-}
+namespace isa::client {
 
 // Copies `text` into a bounded IDL string, cut to fit, always terminated.
 template <std::size_t N>

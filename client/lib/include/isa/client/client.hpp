@@ -2,7 +2,7 @@
 // client_id and a name for the run, the actuators seen (their latest Status and
 // OwnershipStatus), and the requests with their results.
 //
-//   isa::client::Client client({.domain = 0, .name = "my-tool"});
+//   isa::client::Client client(/*domain=*/0, "my-tool");
 //   client.require_actuator(1, 5s);                         // UnknownActuatorError if absent
 //   require_success(client.claim(1, 5s), "claim");          // command rights
 //   client.command(1, isa_v1_STATE_COMMAND_ENABLE, 5s);
@@ -49,7 +49,10 @@ struct ActuatorInfo {
 
 class Client {
  public:
-  explicit Client(const ClientOptions& options);
+  // On `domain` (the service's dds.domain_id; the network comes from CYCLONEDDS_URI). `name`
+  // is for people (OwnershipStatus.owner_name; empty: "isa-client@host:pid"); a client_id of
+  // 0 means a random one (the normal case). Throws idl::DdsError if DDS cannot start.
+  explicit Client(dds_domainid_t domain, std::string name = {}, std::uint64_t client_id = 0);
   ~Client();
   Client(const Client&) = delete;
   Client& operator=(const Client&) = delete;

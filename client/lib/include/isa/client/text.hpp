@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <cstring>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -23,6 +24,12 @@ std::string to_text(isa_v1_BackendKind backend);
 std::optional<isa_v1_StateCommandKind> parse_state_command(std::string_view text);
 std::optional<isa_v1_ControllerKind> parse_controller_kind(std::string_view text);
 std::optional<isa_v1_DemandSource> parse_demand_source(std::string_view text);
+
+// A bounded IDL string field (char[N], terminated by the sender or not: never trusted) as text.
+template <std::size_t N>
+std::string text_of(const char (&field)[N]) {
+  return std::string(field, strnlen(field, N));
+}
 
 // FAULT_* bits as "following_error|supply_pressure_loss" ("none" for 0; unnamed bits as hex).
 std::string fault_text(std::uint32_t fault_bits);

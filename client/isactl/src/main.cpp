@@ -1,0 +1,137 @@
+// isactl: command-line client of the ISA actuator service (client/README.md).
+#include <signal.h>
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <cstdio>
+#include <vector>
+
+#include "arguments.hpp"
+#include "commands.hpp"
+#include "exit_codes.hpp"
+#include "isa/client/errors.hpp"
+#include "isa/client/identity.hpp"
+#include "isa/client/results.hpp"
+#include "step_parser.hpp"
+
+namespace {
+
+using namespace isactl;
+
+std::atomic<bool> g_interrupted{false};
+
+void on_signal(int) {
+  g_interrupted.store(true);
+}
+
+void install_signal_handlers() {
+  struct sigaction action {};
+  action.sa_handler = on_signal;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
+
+int fail(int code, const std::string& step, const char* message) {
+  std::fprintf(stderr, "isactl: %s%s%s\n", step.c_str(), step.empty() ? "" : ": ", message);
+  return code;
+}
+
+// Runs the steps in order, stopping at the first that fails; library errors become exit codes.
+int run_steps(Context& context, const std::vector<Step>& steps) {
+  for (const Step& step : steps) {
+    try {
+      const int code = execute(context, step);
+      if (code != kExitOk) return code;
+    } catch (const UsageError& e) {
+      return fail(kExitUsage, step.name, e.what());
+    } catch (const isa::client::UnknownActuatorError& e) {
+      return fail(kExitUnknownActuator, step.name, e.what());
+    } catch (const isa::client::TimeoutError& e) {
+      return fail(kExitTimeout, step.name, e.what());
+    } catch (const isa::client::RejectedError& e) {
+      return fail(e.code() == isa_v1_RESULT_ABORTED ? kExitAborted : kExitRejected, step.name,
+                  e.what());
+    }
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "isactl: command-line client of the ISA actuator service.\n"
+      "Exit codes: 0 ok, 1 error, 2 usage, 3 rejected by the service, 4 timeout / no service,\n"
+      "5 unknown actuator, 6 motion aborted, 130 interrupted."};
+  dds_domainid_t domain = 0;
+  std::uint32_t actuator = 0;
+  double timeout_s = 5.0;
+  bool json = false;
+  bool claim = false;
+  app.add_option("--domain", domain, "DDS domain id of the service (its dds.domain_id)")
+      ->check(CLI::Range(0u, 232u))
+      ->capture_default_str();
+  CLI::Option* actuator_option =
+      app.add_option("--actuator", actuator, "actuator_id the command is for")
+          ->check(CLI::Range(1u, 0xffffffffu));
+  app.add_option("--timeout-s", timeout_s, "how long to wait for each answer from the service")
+      ->capture_default_str();
+  app.add_flag("--json", json, "machine-readable output (list, status, results, sweep, watch)");
+  app.add_flag("--claim", claim, "claim command rights before the command(s), release after");
+  StepCommands commands(app);
+  std::vector<std::string> step_texts;
+  CLI::App* run = app.add_subcommand(
+      "run",
+      "several commands in one process (one client, so one claim): run claim enable "
+      "activate \"move --to-mm 50\" \"step --to-mm 54\"");
+  run->add_option("steps", step_texts, "commands, each one argument")->required();
+  app.require_subcommand(1, 1);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? kExitOk : kExitUsage;
+  }
+
+  std::vector<Step> steps;
+  try {
+    if (!(timeout_s > 0.0 && timeout_s < 3600.0))
+      throw UsageError("--timeout-s = " + std::to_string(timeout_s) + " is outside (0, 3600) s");
+    if (run->parsed()) {
+      for (const std::string& text : step_texts) steps.push_back(parse_step(text));
+    } else {
+      steps.push_back(*commands.step_of());
+    }
+  } catch (const UsageError& e) {
+    return fail(kExitUsage, "", e.what());
+  }
+  if (claim) {
+    Step claim_step;
+    claim_step.name = "claim";
+    claim_step.kind = StepKind::kClaim;
+    Step release_step;
+    release_step.name = "release";
+    release_step.kind = StepKind::kRelease;
+    steps.insert(steps.begin(), claim_step);
+    steps.push_back(release_step);
+  }
+
+  install_signal_handlers();
+  try {
+    isa::client::Client client(domain, isa::client::default_client_name("isactl"));
+    Context context{
+        .client = client,
+        .actuator =
+            actuator_option->count() > 0 ? std::optional<std::uint32_t>(actuator) : std::nullopt,
+        .timeout = std::chrono::duration_cast<std::chrono::nanoseconds>(
+            std::chrono::duration<double>(timeout_s)),
+        .json = json,
+        .interrupted = g_interrupted,
+    };
+    return run_steps(context, steps);
+  } catch (const std::exception& e) {
+    return fail(kExitError, "", e.what());
+  }
+}

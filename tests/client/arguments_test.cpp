@@ -1,0 +1,111 @@
+// isactl's conversions from user units (mm, Hz, deg) to SI, and its command parsing: values
+// exact, bad values rejected with the flag, the value and the allowed range, and each step of
+// a run parsed on its own (no option leaks into the next step).
+#include "arguments.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "step_parser.hpp"
+
+namespace {
+
+using namespace isactl;
+
+std::string usage_error(auto&& f) {
+  try {
+    f();
+  } catch (const UsageError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(IsactlArguments, ConvertsUserUnitsToSi) {
+  EXPECT_DOUBLE_EQ(position_m_from_mm("--to-mm", 50.0), 0.05);
+  EXPECT_DOUBLE_EQ(position_m_from_mm("--to-mm", -2.5), -0.0025);  // the service checks stroke
+  EXPECT_DOUBLE_EQ(positive_m_from_mm("--amplitude-mm", 1.0), 0.001);
+  EXPECT_DOUBLE_EQ(non_negative_m_from_mm("--max-velocity-mm-s", 0.0), 0.0);
+  EXPECT_DOUBLE_EQ(rad_s_from_hz("--lambda-hz", 45.0), 2.0 * std::numbers::pi * 45.0);
+  EXPECT_DOUBLE_EQ(rad_from_deg("--phase-margin-deg", 60.0), std::numbers::pi / 3.0);
+}
+
+TEST(IsactlArguments, RejectionsNameFlagValueAndRange) {
+  EXPECT_EQ(usage_error([] { position_m_from_mm("--to-mm", NAN); }),
+            "--to-mm = nan is outside the finite numbers");
+  EXPECT_EQ(usage_error([] { positive_m_from_mm("--amplitude-mm", 0.0); }),
+            "--amplitude-mm = 0 is outside (0, inf)");
+  EXPECT_EQ(usage_error([] { positive_hz("--frequency-hz", -3.0); }),
+            "--frequency-hz = -3 is outside (0, inf) Hz");
+  EXPECT_EQ(usage_error([] { rad_s_from_hz("--lambda-hz", INFINITY); }),
+            "--lambda-hz = inf is outside the finite numbers");
+  EXPECT_EQ(usage_error([] { rad_from_deg("--phase-margin-deg", 180.0); }),
+            "--phase-margin-deg = 180 is outside (0, 180) deg");
+  EXPECT_EQ(usage_error([] { count_in("--points", 257, 2, 256); }),
+            "--points = 257 is outside [2, 256]");
+  EXPECT_EQ(usage_error([] { non_negative_s("--duration-s", -1.0); }),
+            "--duration-s = -1 is outside [0, inf) s");
+}
+
+TEST(IsactlSteps, MoveInSi) {
+  const Step step = parse_step("move --to-mm 50 --max-velocity-mm-s 100");
+  EXPECT_EQ(step.kind, StepKind::kMotion);
+  EXPECT_EQ(step.motion.kind, isa_v1_MOTION_MOVE_TO);
+  EXPECT_DOUBLE_EQ(step.motion.target_position_m, 0.05);
+  EXPECT_DOUBLE_EQ(step.motion.max_velocity_m_s, 0.1);
+  EXPECT_DOUBLE_EQ(step.motion.max_acceleration_m_s2, 0.0);
+}
+
+TEST(IsactlSteps, NoOptionLeaksIntoTheNextStep) {
+  const Step first = parse_step("move --to-mm 50 --max-velocity-mm-s 10");
+  const Step second = parse_step("move --to-mm 54");
+  EXPECT_DOUBLE_EQ(first.motion.max_velocity_m_s, 0.01);
+  EXPECT_DOUBLE_EQ(second.motion.max_velocity_m_s, 0.0);
+  EXPECT_DOUBLE_EQ(second.motion.target_position_m, 0.054);
+}
+
+TEST(IsactlSteps, SweepAndSine) {
+  const Step sweep = parse_step(
+      "sweep --centre-mm 50 --amplitude-mm 1 --from-hz 2 --to-hz 80 --points 12 "
+      "--measure-cycles 4");
+  EXPECT_EQ(sweep.motion.kind, isa_v1_MOTION_SWEEP);
+  EXPECT_DOUBLE_EQ(sweep.motion.amplitude_m, 0.001);
+  EXPECT_DOUBLE_EQ(sweep.motion.start_frequency_Hz, 2.0);
+  EXPECT_DOUBLE_EQ(sweep.motion.stop_frequency_Hz, 80.0);
+  EXPECT_EQ(sweep.motion.frequency_count, 12u);
+  EXPECT_EQ(sweep.motion.settle_cycles, 0u);
+  EXPECT_EQ(sweep.motion.measure_cycles, 4u);
+
+  const Step sine = parse_step("sine --centre-mm 40 --amplitude-mm 2 --frequency-hz 5");
+  EXPECT_EQ(sine.motion.kind, isa_v1_MOTION_SINE);
+  EXPECT_DOUBLE_EQ(sine.motion.centre_position_m, 0.04);
+  EXPECT_DOUBLE_EQ(sine.motion.duration_s, 0.0);
+}
+
+TEST(IsactlSteps, StateCommandsAndTune) {
+  EXPECT_EQ(parse_step("quick-stop").state_command, isa_v1_STATE_COMMAND_QUICK_STOP);
+  EXPECT_EQ(parse_step("activate").kind, StepKind::kStateCommand);
+  const Step tune = parse_step("tune --lambda-hz 40 --controller linear");
+  ASSERT_TRUE(tune.tuning.lambda_rad_s.has_value());
+  EXPECT_DOUBLE_EQ(*tune.tuning.lambda_rad_s, 2.0 * std::numbers::pi * 40.0);
+  EXPECT_EQ(tune.tuning.controller, isa_v1_CONTROLLER_LINEAR);
+  EXPECT_FALSE(tune.tuning.demand_source.has_value());
+  EXPECT_TRUE(tune.tuning.changes_smc());
+  EXPECT_FALSE(tune.tuning.changes_linear());
+}
+
+TEST(IsactlSteps, BadStepsNameTheStep) {
+  EXPECT_NE(usage_error([] { parse_step("move"); }).find("run step \"move\""), std::string::npos);
+  EXPECT_NE(usage_error([] { parse_step("move --to-mm nan"); }).find("--to-mm = nan"),
+            std::string::npos);
+  EXPECT_NE(usage_error([] { parse_step("fly --to-mm 3"); }), "");
+  EXPECT_NE(usage_error([] { parse_step("tune"); }).find("nothing to change"), std::string::npos);
+  EXPECT_NE(usage_error([] {
+              parse_step("sweep --centre-mm 50 --amplitude-mm 1 --from-hz 9 --to-hz 3 --points 4");
+            }).find("--to-hz"),
+            std::string::npos);
+}
+
+}  // namespace

@@ -1,0 +1,259 @@
+// End to end: the real isa-service (spawned with a generated configuration on a private
+// loopback domain, 131..160) driven through the client library and the real isactl binary.
+// Every process a test starts is killed in TearDown.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <fstream>
+#include <regex>
+#include <thread>
+
+#include "isa/client/client.hpp"
+#include "isa/client/telemetry_subscription.hpp"
+#include "isa/client/text.hpp"
+#include "loopback.hpp"
+#include "process.hpp"
+
+namespace {
+
+using namespace std::chrono_literals;
+using namespace isa::client::test;
+using Clock = std::chrono::steady_clock;
+
+constexpr std::uint32_t kActuator = 1;
+// The SMC with friction leaves a steady error of some tens of um (service_process_test).
+constexpr double kPositionTolerance_m = 100e-6;
+
+class EndToEnd : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    base_ = "/tmp/isa-client-test-" + std::to_string(getpid()) + "-" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    isa::idl::test::write_loopback_config(base_ + ".xml");
+    setenv("CYCLONEDDS_URI", ("file://" + base_ + ".xml").c_str(), 1);
+    domain_ = 131 + getpid() % 30;
+    std::string yaml = read_text(std::string(ISA_SOURCE_DIR) + "/service/config/isa-service.yaml");
+    ASSERT_FALSE(yaml.empty());
+    yaml = std::regex_replace(yaml, std::regex("domain_id: 0"),
+                              "domain_id: " + std::to_string(domain_));
+    yaml = std::regex_replace(yaml, std::regex("priority: 80"), "priority: 0");
+    yaml = std::regex_replace(yaml, std::regex("lock_memory: true"), "lock_memory: false");
+    yaml = std::regex_replace(
+        yaml, std::regex("plant_parameters: default"),
+        "plant_parameters: " + std::string(ISA_SOURCE_DIR) + "/plant/config/isa-plant.yaml");
+    std::ofstream(base_ + ".yaml") << yaml;
+  }
+
+  void TearDown() override {
+    for (pid_t pid : children_) kill_and_reap(pid);
+    for (const char* suffix : {".xml", ".yaml", ".service.out", ".service.err", ".out", ".err"})
+      std::remove((base_ + suffix).c_str());
+  }
+
+  void start_service() {
+    children_.push_back(spawn({ISA_SERVICE_EXE, "--config", base_ + ".yaml"},
+                              base_ + ".service.out", base_ + ".service.err"));
+  }
+
+  pid_t start_isactl(std::vector<std::string> args) {
+    args.insert(args.begin(), {ISACTL_EXE, "--domain", std::to_string(domain_)});
+    const pid_t pid = spawn(args, base_ + ".out", base_ + ".err");
+    children_.push_back(pid);
+    return pid;
+  }
+
+  // Runs isactl to its end (killed after `timeout`).
+  Completed isactl(std::vector<std::string> args, std::chrono::milliseconds timeout = 30s) {
+    const pid_t pid = start_isactl(std::move(args));
+    Completed done;
+    if (const std::optional<int> status = wait_exit(pid, timeout)) {
+      std::erase(children_, pid);
+      if (WIFEXITED(*status)) done.exit_code = WEXITSTATUS(*status);
+    }
+    done.out = read_text(base_ + ".out");
+    done.err = read_text(base_ + ".err");
+    return done;
+  }
+
+  std::string base_;
+  dds_domainid_t domain_ = 0;
+  std::vector<pid_t> children_;
+};
+
+// Latest telemetry sample of the actuator (waits for one).
+std::optional<isa_v1_Telemetry> latest_telemetry(isa::client::TelemetrySubscription& telemetry) {
+  std::optional<isa_v1_Telemetry> latest;
+  const auto deadline = Clock::now() + 5s;
+  while (!latest && Clock::now() < deadline) {
+    telemetry.wait(100ms);
+    for (auto batch = telemetry.take(); !batch.empty(); batch = telemetry.take())
+      latest = batch.back();
+  }
+  return latest;
+}
+
+// Whether 50 consecutive samples sit within tolerance of the target, within `timeout`.
+bool settles_at(isa::client::TelemetrySubscription& telemetry, double target_m,
+                std::chrono::milliseconds timeout, double& last_m) {
+  int inside = 0;
+  const auto deadline = Clock::now() + timeout;
+  while (inside < 50 && Clock::now() < deadline) {
+    telemetry.wait(100ms);
+    for (auto batch = telemetry.take(); !batch.empty(); batch = telemetry.take()) {
+      for (const isa_v1_Telemetry& t : batch) {
+        last_m = t.piston_position_m;
+        inside = std::abs(last_m - target_m) < kPositionTolerance_m ? inside + 1 : 0;
+      }
+    }
+  }
+  return inside >= 50;
+}
+
+TEST_F(EndToEnd, ListAndStatus) {
+  start_service();
+  const Completed list = isactl({"--timeout-s", "20", "--json", "list"});
+  EXPECT_EQ(list.exit_code, 0) << list.err;
+  EXPECT_NE(list.out.find("\"actuator_id\":1"), std::string::npos) << list.out;
+  EXPECT_NE(list.out.find("\"name\":\"rig\""), std::string::npos) << list.out;
+  EXPECT_NE(list.out.find("\"owner\":\"nobody\""), std::string::npos) << list.out;
+
+  const Completed status = isactl({"--actuator", "1", "status"});
+  EXPECT_EQ(status.exit_code, 0) << status.err;
+  EXPECT_NE(status.out.find("actuator 1 (rig), simulated backend"), std::string::npos)
+      << status.out;
+  EXPECT_TRUE(std::regex_search(status.out, std::regex("state +disabled"))) << status.out;
+}
+
+TEST_F(EndToEnd, UnknownActuatorExitCodeAndMessage) {
+  start_service();
+  isa::client::Client observer(domain_);
+  ASSERT_TRUE(observer.wait_for_status(kActuator, 20s).has_value());
+  const Completed r = isactl({"--actuator", "9", "--timeout-s", "1", "status"});
+  EXPECT_EQ(r.exit_code, 5) << r.err;
+  EXPECT_NE(r.err.find("actuator_id = 9 was not seen on the domain"), std::string::npos) << r.err;
+}
+
+TEST_F(EndToEnd, NoServiceTimesOut) {
+  const Completed r = isactl({"--timeout-s", "0.5", "list"});
+  EXPECT_EQ(r.exit_code, 4) << r.err;
+  EXPECT_NE(r.err.find("no actuator on domain"), std::string::npos) << r.err;
+}
+
+TEST_F(EndToEnd, UsageErrorsNameTheFlag) {
+  const Completed r = isactl({"--actuator", "1", "move", "--to-mm", "nan"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("--to-mm = nan"), std::string::npos) << r.err;
+  EXPECT_EQ(isactl({"move"}).exit_code, 2);  // --to-mm is required
+}
+
+TEST_F(EndToEnd, StateCommandsThroughIsactlInOneRun) {
+  start_service();
+  isa::client::Client observer(domain_);
+  ASSERT_TRUE(observer.wait_for_status(kActuator, 20s).has_value());
+  // ACTIVATE from DISABLED is a state error: exit 3 with the service's code.
+  const Completed wrong = isactl({"--actuator", "1", "run", "claim", "activate"});
+  EXPECT_EQ(wrong.exit_code, 3) << wrong.err;
+  EXPECT_NE(wrong.err.find("rejected_state"), std::string::npos) << wrong.err;
+
+  const Completed r =
+      isactl({"--actuator", "1", "--json", "run", "claim", "enable", "activate", "hold"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"state_before\":\"disabled\",\"state_after\":\"hold\""), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("\"state_before\":\"hold\",\"state_after\":\"active\""), std::string::npos)
+      << r.out;
+}
+
+TEST_F(EndToEnd, CommandsWithoutAClaimAreRejected) {
+  start_service();
+  const Completed r = isactl({"--actuator", "1", "--timeout-s", "20", "enable"});
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find("rejected_not_owner"), std::string::npos) << r.err;
+}
+
+// DISABLED_ until isa-service answers motion commands (the lead is adding them).
+TEST_F(EndToEnd, DISABLED_LibraryClaimEnableActivateMoveReachesTarget) {
+  start_service();
+  isa::client::Client client(domain_, "end-to-end");
+  isa::client::TelemetrySubscription telemetry(client, {kActuator});
+  ASSERT_TRUE(client.wait_for_status(kActuator, 20s).has_value());
+  const isa::client::OwnershipResult claimed = client.claim(kActuator, 10s);
+  ASSERT_EQ(claimed.code, isa_v1_RESULT_ACCEPTED) << claimed.reason;
+  EXPECT_EQ(claimed.owner_client_id, client.client_id());
+  ASSERT_EQ(client.command(kActuator, isa_v1_STATE_COMMAND_ENABLE, 10s).state_after,
+            isa_v1_STATE_HOLD);
+  ASSERT_EQ(client.command(kActuator, isa_v1_STATE_COMMAND_ACTIVATE, 10s).state_after,
+            isa_v1_STATE_ACTIVE);
+  const std::optional<isa_v1_Telemetry> start = latest_telemetry(telemetry);
+  ASSERT_TRUE(start.has_value());
+  const double target_m = start->piston_position_m + 0.004;
+  const isa::client::MotionResult moved =
+      client.run_motion(kActuator, isa::client::move_to(target_m), 10s, 10s);
+  ASSERT_EQ(moved.code, isa_v1_RESULT_COMPLETED) << moved.reason;
+  double last_m = NAN;
+  EXPECT_TRUE(settles_at(telemetry, target_m, 5s, last_m))
+      << "piston at " << last_m << " m, target " << target_m << " m";
+}
+
+// DISABLED_ until isa-service answers motion commands.
+TEST_F(EndToEnd, DISABLED_IsactlMovePrintsStepMetrics) {
+  start_service();
+  const Completed r = isactl({"--actuator", "1", "--timeout-s", "20", "--json", "run", "claim",
+                              "enable", "activate", "move --to-mm 50", "step --to-mm 54"});
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  std::smatch rise;
+  ASSERT_TRUE(std::regex_search(r.out, rise,
+                                std::regex("\"command\":\"step\".*\"rise_time_s\":([0-9.e-]+)")))
+      << r.out;
+  const double rise_s = std::stod(rise[1]);
+  EXPECT_GT(rise_s, 0.0);
+  EXPECT_LT(rise_s, 0.2);  // a 4 mm step with the SMC: tens of ms (README); not a timing test
+  EXPECT_NE(r.out.find("\"target_m\":0.054"), std::string::npos) << r.out;
+}
+
+TEST_F(EndToEnd, SecondClientIsRejected) {
+  start_service();
+  isa::client::Client owner(domain_, "the-owner");
+  isa::client::Client other(domain_, "the-other");
+  ASSERT_TRUE(owner.wait_for_status(kActuator, 20s).has_value());
+  ASSERT_EQ(owner.claim(kActuator, 10s).code, isa_v1_RESULT_ACCEPTED);
+  const isa::client::OwnershipResult refused = other.claim(kActuator, 10s);
+  EXPECT_EQ(refused.code, isa_v1_RESULT_REJECTED_NOT_OWNER);
+  EXPECT_NE(refused.reason.find("the-owner"), std::string::npos) << refused.reason;
+  const isa::client::StateCommandResult enable =
+      other.command(kActuator, isa_v1_STATE_COMMAND_ENABLE, 10s);
+  EXPECT_EQ(enable.code, isa_v1_RESULT_REJECTED_NOT_OWNER) << enable.reason;
+  EXPECT_EQ(enable.state_after, isa_v1_STATE_DISABLED);
+  EXPECT_EQ(owner.command(kActuator, isa_v1_STATE_COMMAND_ENABLE, 10s).code,
+            isa_v1_RESULT_ACCEPTED);
+}
+
+TEST_F(EndToEnd, KilledOwnersLeaseFreesTheActuator) {
+  start_service();
+  isa::client::Client observer(domain_, "observer");
+  ASSERT_TRUE(observer.wait_for_status(kActuator, 20s).has_value());
+  // An isactl that claims and then holds the claim while it watches.
+  const pid_t owner = start_isactl(
+      {"--actuator", "1", "--timeout-s", "20", "run", "claim", "watch --duration-s 60"});
+  auto owner_id = [&] {
+    const std::optional<isa_v1_OwnershipStatus> s = observer.ownership(kActuator);
+    return s ? s->owner_client_id : 0;
+  };
+  const auto claim_deadline = Clock::now() + 20s;
+  while (owner_id() == 0 && Clock::now() < claim_deadline) std::this_thread::sleep_for(20ms);
+  ASSERT_NE(owner_id(), 0u) << read_text(base_ + ".err");
+  EXPECT_EQ(observer.claim(kActuator, 10s).code, isa_v1_RESULT_REJECTED_NOT_OWNER);
+
+  ASSERT_EQ(kill(owner, SIGKILL), 0);
+  const auto killed = Clock::now();
+  while (owner_id() != 0 && Clock::now() < killed + 10s) std::this_thread::sleep_for(20ms);
+  const double freed_s = std::chrono::duration<double>(Clock::now() - killed).count();
+  EXPECT_EQ(owner_id(), 0u) << "still owned " << freed_s << " s after SIGKILL";
+  std::printf("lease freed the actuator %.2f s after SIGKILL of its owner\n", freed_s);
+  EXPECT_EQ(observer.claim(kActuator, 10s).code, isa_v1_RESULT_ACCEPTED);
+}
+
+}  // namespace
