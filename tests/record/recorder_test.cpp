@@ -8,9 +8,11 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <fstream>
 #include <random>
 #include <set>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include "../control/allocation_counter.hpp"
@@ -267,6 +269,20 @@ TEST_F(RecorderTest, SteadyStateRecordingAllocatesNothing) {
   control::testing::AllocationCounter counter;
   feed(recorder, 11, 5000, now);
   EXPECT_EQ(counter.allocations(), 0);
+}
+
+TEST_F(RecorderTest, NeverOverwritesAFileAndSaysWhichOne) {
+  const std::string path = directory_.path() + "/run-actuator3-000.csv";
+  std::ofstream(path) << "precious\n";
+  Recorder recorder(options(), {});
+  recorder.on_status(test_status(kActuator), 0);
+  try {
+    recorder.on_telemetry(patterned_telemetry(kActuator, 1), 0);
+    FAIL() << "no error for an existing file";
+  } catch (const std::system_error& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(parse_recording(path).size_bytes, 9u);
 }
 
 // A recorder killed at a random moment (SIGKILL: no clean-up at all) leaves only whole rows.

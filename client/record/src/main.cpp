@@ -14,6 +14,7 @@
 #include <ctime>
 #include <exception>
 #include <filesystem>
+#include <functional>
 #include <set>
 #include <string>
 #include <thread>
@@ -42,6 +43,35 @@ const CLI::Validator kNonNegative(
       return value >= 0 && std::isfinite(value) ? std::string() : text + " is outside [0, inf)";
     },
     "NUMBER >= 0");
+
+// Takes SIGINT/SIGTERM (blocked in every other thread) on a thread of its own and calls
+// on_signal once. The destructor ends the thread if no signal came (the duration ended, or
+// an error unwinds main).
+class SignalWaiter {
+ public:
+  SignalWaiter(const sigset_t& signals, std::function<void()> on_signal)
+      : thread_([this, signals, on_signal = std::move(on_signal)] {
+          int received = 0;
+          sigwait(&signals, &received);
+          if (finished_.load()) return;
+          signalled_.store(true);
+          on_signal();
+        }) {}
+  ~SignalWaiter() {
+    finished_.store(true);
+    pthread_kill(thread_.native_handle(), SIGTERM);  // dropped if the thread is past sigwait
+    thread_.join();
+  }
+  SignalWaiter(const SignalWaiter&) = delete;
+  SignalWaiter& operator=(const SignalWaiter&) = delete;
+
+  bool signalled() const { return signalled_.load(); }
+
+ private:
+  std::atomic<bool> finished_{false};
+  std::atomic<bool> signalled_{false};
+  std::thread thread_;
+};
 
 std::int64_t now_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch())
@@ -139,13 +169,7 @@ int main(int argc, char** argv) {
     isa::client::Client client(domain, kClientName);
     isa::client::TelemetrySubscription telemetry(client, actuator_ids);
 
-    std::atomic<bool> stop_requested{false};
-    std::thread signal_thread([&telemetry, &stop_requested, signals] {
-      int received = 0;
-      sigwait(&signals, &received);
-      stop_requested.store(true);
-      telemetry.interrupt();
-    });
+    const SignalWaiter signal_waiter(signals, [&telemetry] { telemetry.interrupt(); });
     if (!quiet)
       std::fprintf(stderr, "isa-record: domain %d, %s, files %s*.csv\n", domain,
                    requested.empty() ? "all actuators" : "selected actuators",
@@ -163,16 +187,12 @@ int main(int argc, char** argv) {
         for (const isa_v1_Telemetry& sample : batch) recorder.on_telemetry(sample, now_ns());
       recorder.poll(now_ns());
     };
-    for (std::int64_t now = start_ns; !stop_requested.load() && now < end_ns; now = now_ns()) {
+    for (std::int64_t now = start_ns; !signal_waiter.signalled() && now < end_ns; now = now_ns()) {
       telemetry.wait(std::chrono::nanoseconds(std::min(kPollInterval_ns, end_ns - now)));
       take_batch();
     }
     take_batch();  // what arrived with the stop
     recorder.finish(now_ns());
-
-    // Wake the signal thread if no signal came (the duration ended).
-    if (!stop_requested.load()) pthread_kill(signal_thread.native_handle(), SIGTERM);
-    signal_thread.join();
     if (!quiet) print_summary(recorder.summary(), requested);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "isa-record: %s\n", e.what());

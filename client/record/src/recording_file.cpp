@@ -24,7 +24,12 @@ RecordingFile::RecordingFile(std::string path, std::string_view header, FlushPol
   fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
   if (fd_ < 0) throw_errno("cannot create", path_);
   buffer_.reserve(flush_policy_.max_buffered_bytes + kRowReserve);
-  write_all(header);
+  try {
+    write_all(header);
+  } catch (const std::system_error&) {
+    ::close(fd_);  // no destructor runs for a constructor that throws
+    throw;
+  }
 }
 
 RecordingFile::~RecordingFile() {
