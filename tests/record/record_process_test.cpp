@@ -35,7 +35,10 @@ namespace {
 using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
 
-constexpr std::uint32_t kActuator = 4;
+// One actuator id per test: tests that run in parallel and happen to share a domain record
+// only their own publisher's samples.
+constexpr std::uint32_t kTenSecondsActuator = 4;
+constexpr std::uint32_t kSigintActuator = 5;
 
 // isa-record's summary line for one actuator ("summary: actuator_id=4 ... files=1").
 struct ReportedSummary {
@@ -79,12 +82,12 @@ class RecordProcess : public ::testing::Test {
     }
   }
 
-  void start_recorder(const std::vector<std::string>& extra) {
+  void start_recorder(std::uint32_t actuator_id, const std::vector<std::string>& extra) {
     std::vector<std::string> args = {ISA_RECORD_EXE,
                                      "--domain",
                                      std::to_string(domain_),
                                      "--actuator",
-                                     std::to_string(kActuator),
+                                     std::to_string(actuator_id),
                                      "--output",
                                      directory_.path() + "/run"};
     args.insert(args.end(), extra.begin(), extra.end());
@@ -149,8 +152,8 @@ struct Publisher {
 // is missing from the file.
 TEST_F(RecordProcess, TenSecondsAtOneKilohertzReportsTheGapsInItsFile) {
   Publisher publisher(domain_);
-  ASSERT_GE(publisher.status_writer.write(test::test_status(kActuator)), 0);
-  start_recorder({});
+  ASSERT_GE(publisher.status_writer.write(test::test_status(kTenSecondsActuator)), 0);
+  start_recorder(kTenSecondsActuator, {});
   ASSERT_TRUE(publisher.telemetry_writer.wait_for_readers(1, DDS_SECS(20)));
   ASSERT_TRUE(publisher.status_writer.wait_for_readers(1, DDS_SECS(20)));
 
@@ -166,7 +169,8 @@ TEST_F(RecordProcess, TenSecondsAtOneKilohertzReportsTheGapsInItsFile) {
   auto next = Clock::now();
   for (std::uint64_t s = 1; s <= kSamples; ++s) {
     if (!skipped.contains(s)) {
-      ASSERT_GE(publisher.telemetry_writer.write(test::patterned_telemetry(kActuator, s)), 0);
+      ASSERT_GE(publisher.telemetry_writer.write(test::patterned_telemetry(kTenSecondsActuator, s)),
+                0);
     }
     next += 1ms;
     std::this_thread::sleep_until(next);
@@ -177,7 +181,7 @@ TEST_F(RecordProcess, TenSecondsAtOneKilohertzReportsTheGapsInItsFile) {
   ASSERT_TRUE(WIFEXITED(*status));
   EXPECT_EQ(WEXITSTATUS(*status), 0);
 
-  const ReportedSummary reported = parse_summary(recorder_stdout(), kActuator);
+  const ReportedSummary reported = parse_summary(recorder_stdout(), kTenSecondsActuator);
   ASSERT_EQ(reported.files.size(), 1u) << recorder_stdout();
   const test::ParsedRecording file = test::parse_recording(reported.files[0]);
   ASSERT_TRUE(file.problems.empty()) << file.problems.front();
@@ -197,7 +201,7 @@ TEST_F(RecordProcess, TenSecondsAtOneKilohertzReportsTheGapsInItsFile) {
   for (std::size_t i = 0; i < file.rows.size(); ++i) {
     const std::uint64_t s = file.sequence_numbers[i];
     ASSERT_FALSE(skipped.contains(s)) << "row " << i << " has skipped sequence number " << s;
-    ASSERT_EQ(file.rows[i], test::patterned_row(kActuator, s)) << "row " << i;
+    ASSERT_EQ(file.rows[i], test::patterned_row(kTenSecondsActuator, s)) << "row " << i;
     missing.erase(s);
   }
   for (const std::uint64_t s : skipped) EXPECT_TRUE(missing.contains(s)) << s;
@@ -230,15 +234,15 @@ TEST_F(RecordProcess, TenSecondsAtOneKilohertzReportsTheGapsInItsFile) {
 // completely (every row has every column).
 TEST_F(RecordProcess, SigintAtARandomMomentLeavesCompleteFiles) {
   Publisher publisher(domain_);
-  ASSERT_GE(publisher.status_writer.write(test::test_status(kActuator)), 0);
-  start_recorder({"--rotate-s", "0.3"});
+  ASSERT_GE(publisher.status_writer.write(test::test_status(kSigintActuator)), 0);
+  start_recorder(kSigintActuator, {"--rotate-s", "0.3"});
   ASSERT_TRUE(publisher.telemetry_writer.wait_for_readers(1, DDS_SECS(20)));
 
   std::atomic<bool> publishing{true};
   std::thread stream([&] {
     auto next = Clock::now();
     for (std::uint64_t s = 1; publishing.load(); ++s) {
-      publisher.telemetry_writer.write(test::patterned_telemetry(kActuator, s));
+      publisher.telemetry_writer.write(test::patterned_telemetry(kSigintActuator, s));
       next += 1ms;
       std::this_thread::sleep_until(next);
     }
@@ -253,7 +257,7 @@ TEST_F(RecordProcess, SigintAtARandomMomentLeavesCompleteFiles) {
   ASSERT_TRUE(WIFEXITED(*status));
   EXPECT_EQ(WEXITSTATUS(*status), 0);
 
-  const ReportedSummary reported = parse_summary(recorder_stdout(), kActuator);
+  const ReportedSummary reported = parse_summary(recorder_stdout(), kSigintActuator);
   ASSERT_FALSE(reported.files.empty()) << recorder_stdout();
   std::uint64_t rows = 0;
   for (const std::string& path : reported.files) {
