@@ -32,6 +32,9 @@ Client::Impl::Impl(dds_domainid_t domain_id, std::string client_name, std::uint6
       client_id(id != 0 ? id : random_client_id()),
       name(client_name.empty() ? default_client_name("isa-client") : std::move(client_name)),
       domain(domain_id),
+      state_channel(participant, client_id, &to_result),
+      tuning_channel(participant, client_id, &to_result),
+      motion_channel(participant, client_id, &to_result),
       status_topic(participant),
       status_reader(participant, status_topic, kStatusBatch),
       status_wait(participant, status_reader.handle()),
@@ -152,7 +155,7 @@ StateCommandResult Client::command(std::uint32_t actuator_id, isa_v1_StateComman
                                    std::chrono::nanoseconds timeout) {
   const Clock::time_point deadline = Clock::now() + timeout;
   impl_->require_actuator(actuator_id, deadline);
-  StateChannel& channel = impl_->channel(impl_->state_channel);
+  StateChannel& channel = impl_->state_channel;
   channel.connect(deadline);
   const isa_v1_StateCommand request{actuator_id, impl_->client_id, next_request_id(), command};
   channel.send(request);

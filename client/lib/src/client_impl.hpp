@@ -1,5 +1,12 @@
-// The inside of a Client: the participant, the Status and OwnershipStatus caches, and the
-// request channels, created on first use and kept (so their readers stay matched).
+// The inside of a Client: the participant, the request channels, and the Status and
+// OwnershipStatus caches.
+//
+// Why the channels are created first, before the Status reader: results are volatile, so the
+// service's result writer must know our result reader before it answers, and our reader
+// matching the writer does not prove that (discovery runs both ways, separately). Our readers
+// are announced in creation order on one reliable discovery stream, which the service takes
+// in order; so once it delivers Status to our Status reader (which require_actuator waits
+// for before every request), it has matched our result readers too.
 #pragma once
 
 #include <chrono>
@@ -38,19 +45,15 @@ struct Client::Impl {
   OwnershipResult ownership_request(std::uint32_t actuator_id, isa_v1_OwnershipAction action,
                                     std::chrono::nanoseconds timeout);
 
-  template <class Channel>
-  Channel& channel(std::unique_ptr<Channel>& slot) {
-    if (!slot)
-      slot = std::make_unique<Channel>(participant, client_id,
-                                       static_cast<typename Channel::Convert>(&to_result));
-    return *slot;
-  }
-
   idl::Participant participant;
   std::uint64_t client_id;
   std::string name;
   dds_domainid_t domain;
   std::uint64_t last_request_id = 0;
+
+  StateChannel state_channel;
+  TuningChannel tuning_channel;
+  MotionChannel motion_channel;
 
   idl::Topic<isa_v1_Status> status_topic;
   idl::Reader<isa_v1_Status> status_reader;
@@ -64,10 +67,6 @@ struct Client::Impl {
 
   std::unique_ptr<idl::Topic<isa_v1_OwnershipRequest>> ownership_request_topic;
   std::unique_ptr<idl::Writer<isa_v1_OwnershipRequest>> ownership_writer;
-
-  std::unique_ptr<StateChannel> state_channel;
-  std::unique_ptr<TuningChannel> tuning_channel;
-  std::unique_ptr<MotionChannel> motion_channel;
 };
 
 // "<what> (request_id N): no answer from the service within X s"

@@ -101,7 +101,7 @@ PendingMotion Client::start_motion(std::uint32_t actuator_id, const isa_v1_Motio
                                    std::chrono::nanoseconds timeout) {
   const Clock::time_point deadline = Clock::now() + timeout;
   impl_->require_actuator(actuator_id, deadline);
-  MotionChannel& channel = impl_->channel(impl_->motion_channel);
+  MotionChannel& channel = impl_->motion_channel;
   channel.connect(deadline);
   isa_v1_MotionCommand request = command;
   request.actuator_id = actuator_id;
@@ -123,7 +123,7 @@ PendingMotion Client::start_motion(std::uint32_t actuator_id, const isa_v1_Motio
 
 bool Client::poll_motion(PendingMotion& pending) {
   if (pending.end) return true;
-  MotionChannel& channel = impl_->channel(impl_->motion_channel);
+  MotionChannel& channel = impl_->motion_channel;
   channel.collect();
   pending.end = end_of(channel.results(pending.request_id));
   if (pending.end) channel.forget(pending.request_id);
@@ -132,7 +132,7 @@ bool Client::poll_motion(PendingMotion& pending) {
 
 MotionResult Client::wait_motion(PendingMotion& pending, std::chrono::nanoseconds timeout) {
   if (poll_motion(pending)) return *pending.end;
-  MotionChannel& channel = impl_->channel(impl_->motion_channel);
+  MotionChannel& channel = impl_->motion_channel;
   const bool ended =
       channel.wait_until(pending.request_id, Clock::now() + timeout,
                          [](const auto& results) { return end_of(results).has_value(); });

@@ -28,7 +28,7 @@ TuningResult Client::tune(std::uint32_t actuator_id, const isa_v1_TuningRequest&
                           std::chrono::nanoseconds timeout) {
   const Clock::time_point deadline = Clock::now() + timeout;
   impl_->require_actuator(actuator_id, deadline);
-  TuningChannel& channel = impl_->channel(impl_->tuning_channel);
+  TuningChannel& channel = impl_->tuning_channel;
   channel.connect(deadline);
   isa_v1_TuningRequest request = tuning;
   request.actuator_id = actuator_id;
