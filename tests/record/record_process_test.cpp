@@ -211,6 +211,13 @@ TEST_F(RecordProcess, TenSecondsAtOneKilohertzReportsTheGapsInItsFile) {
   // (keep-last 32 at 1 kHz) would lose much more than 5 %.
   EXPECT_LT(file.sequence_numbers.front(), kSamples / 20);
   EXPECT_LT(lost_in_transport, kSamples / 20);
+  if (lost_in_transport == 0) {
+    // Nothing lost on the way: the report is exactly the skipped pattern.
+    std::uint64_t skipped_runs = 0;
+    for (const std::uint64_t s : skipped) skipped_runs += skipped.contains(s - 1) ? 0 : 1;
+    EXPECT_EQ(reported.number("lost"), skipped.size());
+    EXPECT_EQ(reported.number("gaps"), skipped_runs);
+  }
   std::string lost_runs;  // where transport lost samples: "first+count" each
   for (auto it = missing.begin(); it != missing.end();) {
     if (skipped.contains(*it)) {
