@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <numbers>
 #include <regex>
 #include <thread>
 
@@ -165,6 +166,37 @@ TEST_F(EndToEnd, StateCommandsThroughIsactlInOneRun) {
       << r.out;
   EXPECT_NE(r.out.find("\"state_before\":\"hold\",\"state_after\":\"active\""), std::string::npos)
       << r.out;
+}
+
+TEST_F(EndToEnd, TuneThroughIsactl) {
+  start_service();
+  // lambda 400 Hz is beyond the allowed 150 Hz: the service's reason names the field.
+  const Completed bad =
+      isactl({"--actuator", "1", "--timeout-s", "20", "--claim", "tune", "--lambda-hz", "400"});
+  EXPECT_EQ(bad.exit_code, 3) << bad.err;
+  EXPECT_NE(bad.err.find("lambda_rad_s"), std::string::npos) << bad.err;
+
+  const Completed good = isactl({"--actuator", "1", "--claim", "tune", "--lambda-hz", "40"});
+  EXPECT_EQ(good.exit_code, 0) << good.err;
+  isa::client::Client observer(domain_);
+  const auto deadline = Clock::now() + 10s;
+  double lambda_rad_s = 0.0;
+  while (std::abs(lambda_rad_s - 2.0 * std::numbers::pi * 40.0) > 1e-9 && Clock::now() < deadline) {
+    if (auto status = observer.wait_for_status(kActuator, 1s))
+      lambda_rad_s = status->smc.lambda_rad_s;
+    std::this_thread::sleep_for(50ms);
+  }
+  EXPECT_NEAR(lambda_rad_s, 2.0 * std::numbers::pi * 40.0, 1e-9);
+}
+
+TEST_F(EndToEnd, WatchPrintsTelemetryLines) {
+  start_service();
+  const Completed r =
+      isactl({"--actuator", "1", "--timeout-s", "20", "--json", "watch", "--duration-s", "0.5"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"actuator_id\":1,"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"state\":\"disabled\""), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"piston_position_m\":"), std::string::npos) << r.out;
 }
 
 TEST_F(EndToEnd, CommandsWithoutAClaimAreRejected) {

@@ -157,7 +157,8 @@ int run_motion(Context& context, const Step& step) {
 
   const isa::client::MotionResult& result = pending.accepted() ? *pending.end : pending.first;
   JsonObject json = result_json(step.name, id, result);
-  if (!context.json) std::printf("%s\n", result_text(step.name, result).c_str());
+  if (!context.json && result.succeeded())
+    std::printf("%s\n", result_text(step.name, result).c_str());
   if (result.code == isa_v1_RESULT_COMPLETED && is_step(command)) {
     if (const std::optional<StepResponse> response =
             analyse_step(trace, command.target_position_m)) {
