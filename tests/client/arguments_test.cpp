@@ -8,6 +8,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "isa/client/motion.hpp"
 #include "step_parser.hpp"
 
 namespace {
@@ -75,7 +76,7 @@ TEST(IsactlSteps, SweepAndSine) {
   EXPECT_DOUBLE_EQ(sweep.motion.start_frequency_Hz, 2.0);
   EXPECT_DOUBLE_EQ(sweep.motion.stop_frequency_Hz, 80.0);
   EXPECT_EQ(sweep.motion.frequency_count, 12u);
-  EXPECT_EQ(sweep.motion.settle_cycles, 0u);
+  EXPECT_EQ(sweep.motion.settle_cycles, isa::client::kDefaultSettleCycles);
   EXPECT_EQ(sweep.motion.measure_cycles, 4u);
 
   const Step sine = parse_step("sine --centre-mm 40 --amplitude-mm 2 --frequency-hz 5");

@@ -206,8 +206,7 @@ TEST_F(EndToEnd, CommandsWithoutAClaimAreRejected) {
   EXPECT_NE(r.err.find("rejected_not_owner"), std::string::npos) << r.err;
 }
 
-// DISABLED_ until isa-service answers motion commands (the lead is adding them).
-TEST_F(EndToEnd, DISABLED_LibraryClaimEnableActivateMoveReachesTarget) {
+TEST_F(EndToEnd, LibraryClaimEnableActivateMoveReachesTarget) {
   start_service();
   isa::client::Client client(domain_, "end-to-end");
   isa::client::TelemetrySubscription telemetry(client, {kActuator});
@@ -230,20 +229,24 @@ TEST_F(EndToEnd, DISABLED_LibraryClaimEnableActivateMoveReachesTarget) {
       << "piston at " << last_m << " m, target " << target_m << " m";
 }
 
-// DISABLED_ until isa-service answers motion commands.
-TEST_F(EndToEnd, DISABLED_IsactlMovePrintsStepMetrics) {
+TEST_F(EndToEnd, IsactlMovePrintsStepMetrics) {
   start_service();
   const Completed r = isactl({"--actuator", "1", "--timeout-s", "20", "--json", "run", "claim",
                               "enable", "activate", "move --to-mm 50", "step --to-mm 54"});
   ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
-  std::smatch rise;
-  ASSERT_TRUE(std::regex_search(r.out, rise,
-                                std::regex("\"command\":\"step\".*\"rise_time_s\":([0-9.e-]+)")))
+  // The step's own JSON line: its step metrics.
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(
+      r.out, m,
+      std::regex("\"command\":\"step\".*\"target_m\":([-0-9.e]+),\"rise_time_s\":([-0-9.e]+)"
+                 ".*\"final_error_m\":([-0-9.e]+),\"settled\":(true|false)")))
       << r.out;
-  const double rise_s = std::stod(rise[1]);
+  EXPECT_NEAR(std::stod(m[1]), 0.054, 1e-12);
+  const double rise_s = std::stod(m[2]);
   EXPECT_GT(rise_s, 0.0);
   EXPECT_LT(rise_s, 0.2);  // a 4 mm step with the SMC: tens of ms (README); not a timing test
-  EXPECT_NE(r.out.find("\"target_m\":0.054"), std::string::npos) << r.out;
+  EXPECT_LT(std::abs(std::stod(m[3])), kPositionTolerance_m);
+  EXPECT_EQ(m[4], "true");
 }
 
 TEST_F(EndToEnd, SecondClientIsRejected) {

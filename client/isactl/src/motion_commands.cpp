@@ -27,6 +27,7 @@ using Clock = std::chrono::steady_clock;
 // after the demand arrived (the service may report a move complete when its demand ends).
 constexpr auto kSettleTail = 300ms;
 constexpr auto kTelemetryWait = 20ms;
+constexpr auto kResultWait = 50ms;  // between looks at Ctrl-C while a motion runs
 
 bool is_step(const isa_v1_MotionCommand& command) {
   return command.kind == isa_v1_MOTION_MOVE_TO || command.kind == isa_v1_MOTION_STEP;
@@ -125,10 +126,14 @@ int run_motion(Context& context, const Step& step) {
   const std::uint32_t id = *context.actuator;
   const isa_v1_MotionCommand& command = step.motion;
   isa::client::Client& client = context.client;
-  // Subscribed (and matched) before the command goes, so the trace starts before the motion.
-  isa::client::TelemetrySubscription telemetry(client, {id});
-  if (is_step(command) && !telemetry.wait_for_service(context.timeout))
-    std::fprintf(stderr, "isactl: no telemetry from actuator %u: no step metrics\n", id);
+  // Step metrics need the response: subscribed (and matched) before the command goes, so the
+  // trace starts before the motion.
+  std::optional<isa::client::TelemetrySubscription> telemetry;
+  if (is_step(command)) {
+    telemetry.emplace(client, std::vector<std::uint32_t>{id});
+    if (!telemetry->wait_for_service(context.timeout))
+      std::fprintf(stderr, "isactl: no telemetry from actuator %u: no step metrics\n", id);
+  }
 
   isa::client::PendingMotion pending = client.start_motion(id, command, context.timeout);
   const Clock::time_point deadline = Clock::now() + end_timeout(context, command);
@@ -142,15 +147,22 @@ int run_motion(Context& context, const Step& step) {
       client.run_motion(id, isa::client::stop(), context.timeout, context.timeout);
       stopped = true;
     }
-    telemetry.wait(kTelemetryWait);
-    if (is_step(command)) drain(telemetry, trace, first_ns);
-    if (!pending.finished() && !client.poll_motion(pending) && Clock::now() > deadline)
-      throw isa::client::TimeoutError(
-          step.name + ": not finished within " +
-          std::to_string(std::chrono::duration<double>(end_timeout(context, command)).count()) +
-          " s");
-    if (!pending.finished()) continue;
-    if (!is_step(command) || pending.end->code != isa_v1_RESULT_COMPLETED) break;
+    if (telemetry) {
+      telemetry->wait(kTelemetryWait);
+      drain(*telemetry, trace, first_ns);
+      client.poll_motion(pending);
+    } else {
+      client.poll_motion(pending, kResultWait);
+    }
+    if (!pending.finished()) {
+      if (Clock::now() > deadline)
+        throw isa::client::TimeoutError(
+            step.name + ": not finished within " +
+            std::to_string(std::chrono::duration<double>(end_timeout(context, command)).count()) +
+            " s");
+      continue;
+    }
+    if (!telemetry || pending.end->code != isa_v1_RESULT_COMPLETED) break;
     if (!tail_end) tail_end = Clock::now() + kSettleTail;
     if (Clock::now() >= *tail_end) break;
   }

@@ -11,7 +11,7 @@ namespace isactl {
 
 namespace {
 constexpr long long kMaxSweepPoints = isa_v1_MAX_SWEEP_POINTS;
-constexpr long long kMaxCycles = 10000;
+constexpr long long kMaxCycles = 1000;  // the service's bound
 }  // namespace
 
 // The raw flag values in the user's units; converted by step_of().
@@ -26,7 +26,9 @@ struct StepCommands::Flags {
   double max_velocity_mm_s = 0.0, max_acceleration_mm_s2 = 0.0, max_jerk_mm_s3 = 0.0;
   double centre_mm = NAN, amplitude_mm = NAN, frequency_hz = NAN, duration_s = 0.0;
   double from_hz = NAN, to_hz = NAN;
-  long long points = 0, settle_cycles = 0, measure_cycles = 0;
+  long long points = 0;
+  long long settle_cycles = isa::client::kDefaultSettleCycles;
+  long long measure_cycles = isa::client::kDefaultMeasureCycles;
 
   std::string controller, demand_source, dual_gain;
   double lambda_hz = NAN, eta_m_s3 = NAN, gain_bound = NAN, g_factor = NAN;
@@ -74,12 +76,10 @@ StepCommands::StepCommands(CLI::App& app) : flags_(std::make_unique<Flags>()) {
   sweep->add_option("--from-hz", f.from_hz, "first frequency [Hz]")->required();
   sweep->add_option("--to-hz", f.to_hz, "last frequency [Hz]")->required();
   sweep->add_option("--points", f.points, "log-spaced frequencies, 2..256")->required();
-  sweep->add_option("--settle-cycles", f.settle_cycles,
-                    "periods discarded per frequency (0: "
-                    "the service's default)");
-  sweep->add_option("--measure-cycles", f.measure_cycles,
-                    "periods measured per frequency (0: "
-                    "the service's default)");
+  sweep->add_option("--settle-cycles", f.settle_cycles, "periods discarded per frequency")
+      ->capture_default_str();
+  sweep->add_option("--measure-cycles", f.measure_cycles, "periods measured per frequency")
+      ->capture_default_str();
 
   f.add(app, "stop", "end the running motion, come to rest (stays ACTIVE)", StepKind::kMotion);
 
@@ -138,7 +138,7 @@ std::optional<Step> StepCommands::step_of() const {
               positive_hz("--from-hz", f.from_hz), positive_hz("--to-hz", f.to_hz),
               count_in("--points", f.points, 2, kMaxSweepPoints),
               count_in("--settle-cycles", f.settle_cycles, 0, kMaxCycles),
-              count_in("--measure-cycles", f.measure_cycles, 0, kMaxCycles));
+              count_in("--measure-cycles", f.measure_cycles, 1, kMaxCycles));
           if (!(f.to_hz > f.from_hz))
             throw UsageError("--to-hz = " + std::to_string(f.to_hz) +
                              " must be above --from-hz = " + std::to_string(f.from_hz));

@@ -121,23 +121,18 @@ PendingMotion Client::start_motion(std::uint32_t actuator_id, const isa_v1_Motio
   return pending;
 }
 
-bool Client::poll_motion(PendingMotion& pending) {
+bool Client::poll_motion(PendingMotion& pending, std::chrono::nanoseconds wait) {
   if (pending.end) return true;
   MotionChannel& channel = impl_->motion_channel;
-  channel.collect();
+  channel.wait_until(pending.request_id, Clock::now() + wait,
+                     [](const auto& results) { return end_of(results).has_value(); });
   pending.end = end_of(channel.results(pending.request_id));
   if (pending.end) channel.forget(pending.request_id);
   return pending.end.has_value();
 }
 
 MotionResult Client::wait_motion(PendingMotion& pending, std::chrono::nanoseconds timeout) {
-  if (poll_motion(pending)) return *pending.end;
-  MotionChannel& channel = impl_->motion_channel;
-  const bool ended =
-      channel.wait_until(pending.request_id, Clock::now() + timeout,
-                         [](const auto& results) { return end_of(results).has_value(); });
-  if (!ended) throw no_answer("motion end", pending.request_id, timeout);
-  poll_motion(pending);
+  if (!poll_motion(pending, timeout)) throw no_answer("motion end", pending.request_id, timeout);
   return *pending.end;
 }
 

@@ -93,8 +93,10 @@ class Client {
   // Sends `command` and waits up to `timeout` for its first answer (ACCEPTED or REJECTED_*).
   PendingMotion start_motion(std::uint32_t actuator_id, const isa_v1_MotionCommand& command,
                              std::chrono::nanoseconds timeout);
-  // Takes what has arrived: true once the motion has ended (pending.end is set).
-  bool poll_motion(PendingMotion& pending);
+  // Takes what has arrived, waiting up to `wait` for the end: true once the motion has ended
+  // (pending.end is set).
+  bool poll_motion(PendingMotion& pending,
+                   std::chrono::nanoseconds wait = std::chrono::nanoseconds::zero());
   // Waits up to `timeout` for the end: COMPLETED / ABORTED (or the rejection).
   MotionResult wait_motion(PendingMotion& pending, std::chrono::nanoseconds timeout);
   // start_motion, then (if accepted) wait_motion.

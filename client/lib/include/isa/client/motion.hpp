@@ -23,11 +23,14 @@ isa_v1_MotionCommand step_to(double target_position_m);
 // centre + amplitude sin(2 pi f t) for duration_s (0: until stop()).
 isa_v1_MotionCommand sine(double centre_position_m, double amplitude_m, double frequency_Hz,
                           double duration_s);
-// Stepped sine over frequency_count log-spaced frequencies; settle_cycles and measure_cycles
-// of 0 leave them to the service.
+// Stepped sine over frequency_count log-spaced frequencies: at each, settle_cycles periods
+// discarded, then measure_cycles periods measured (the service takes 0..1000 and 1..1000).
+inline constexpr std::uint32_t kDefaultSettleCycles = 3;
+inline constexpr std::uint32_t kDefaultMeasureCycles = 5;
 isa_v1_MotionCommand sweep(double centre_position_m, double amplitude_m, double start_frequency_Hz,
                            double stop_frequency_Hz, std::uint32_t frequency_count,
-                           std::uint32_t settle_cycles = 0, std::uint32_t measure_cycles = 0);
+                           std::uint32_t settle_cycles = kDefaultSettleCycles,
+                           std::uint32_t measure_cycles = kDefaultMeasureCycles);
 // Ends the running motion and brings the piston to rest (stays ACTIVE).
 isa_v1_MotionCommand stop();
 
@@ -43,8 +46,7 @@ struct PendingMotion {
 };
 
 // How long a motion is expected to run, from its own fields [s]: a sine's duration, a sweep's
-// settle + measure periods summed over its log-spaced frequencies (the service's own cycle
-// counts are unknown here when 0: then 0 is assumed), 0 for the rest.
+// settle + measure periods summed over its log-spaced frequencies, 0 for the rest.
 double expected_duration_s(const isa_v1_MotionCommand& command);
 
 }  // namespace isa::client
