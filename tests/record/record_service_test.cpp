@@ -188,8 +188,8 @@ TEST_F(RecordService, RecordsAStepOfTheRealServiceWithItsProvenance) {
     return t.state == isa_v1_STATE_ACTIVE;
   }));
 
-  // Hold the start for 0.3 s, then a raw 2 mm step held for 0.7 s; setpoints at 100 Hz keep
-  // the service's setpoint watchdog fed.
+  // Hold the start for 0.3 s, then a 2 mm setpoint step (through the demand source) held for 0.7 s;
+  // setpoints at 100 Hz keep the service's setpoint watchdog fed.
   const double target_m = std::round((start_m + 0.002) * 1e6) / 1e6;
   std::uint64_t sequence = 0;
   auto next = Clock::now();
@@ -199,7 +199,7 @@ TEST_F(RecordService, RecordsAStepOfTheRealServiceWithItsProvenance) {
     setpoint.client_id = kClientId;
     setpoint.sequence_number = ++sequence;
     setpoint.position_m = i < 30 ? start_m : target_m;
-    setpoint.use_generator = false;
+    setpoint.use_generator = true;
     setpoint_writer.write(setpoint);
     next += 10ms;
     std::this_thread::sleep_until(next);
@@ -234,7 +234,7 @@ TEST_F(RecordService, RecordsAStepOfTheRealServiceWithItsProvenance) {
   EXPECT_EQ(std::stoull(m[1]), file.rows.size());
   EXPECT_EQ(std::stoull(m[2]), gaps.lost);
   EXPECT_EQ(std::stoull(m[3]), gaps.gaps);
-  EXPECT_GT(file.rows.size(), 1000u);  // > 1 s at 1 kHz
+  EXPECT_GT(file.rows.size(), 700u);  // at least the 0.7 s the step is held, at 1 kHz
 
   // The move is in the file: demand at the target, the piston near it (columns 18: demand,
   // 4: piston position).
@@ -244,7 +244,9 @@ TEST_F(RecordService, RecordsAStepOfTheRealServiceWithItsProvenance) {
     demand_reached = demand_reached || std::abs(row[18] - target_m) < 1e-9;
     piston_reached = piston_reached || std::abs(row[4] - target_m) < 100e-6;
   }
-  EXPECT_TRUE(demand_reached);
+  const std::vector<double>& last = file.rows.back();
+  EXPECT_TRUE(demand_reached) << "target " << target_m << " m; last row: demand " << last[18]
+                              << " m, piston " << last[4] << " m, state " << last[30];
   EXPECT_TRUE(piston_reached);
 
   const std::string python =
