@@ -24,7 +24,6 @@ using namespace std::chrono_literals;
 using namespace isa::client::test;
 using Clock = std::chrono::steady_clock;
 
-constexpr std::uint32_t kActuator = 1;
 // The SMC with friction leaves a steady error of some tens of um (service_process_test).
 constexpr double kPositionTolerance_m = 100e-6;
 
@@ -36,10 +35,13 @@ class EndToEnd : public ::testing::Test {
     isa::idl::test::write_loopback_config(base_ + ".xml");
     setenv("CYCLONEDDS_URI", ("file://" + base_ + ".xml").c_str(), 1);
     domain_ = 131 + getpid() % 30;
+    // An actuator id of this process too: parallel tests that land on one domain stay apart.
+    actuator_ = 1000 + static_cast<std::uint32_t>(getpid()) % 100000;
     std::string yaml = read_text(std::string(ISA_SOURCE_DIR) + "/service/config/isa-service.yaml");
     ASSERT_FALSE(yaml.empty());
     yaml = std::regex_replace(yaml, std::regex("domain_id: 0"),
                               "domain_id: " + std::to_string(domain_));
+    yaml = std::regex_replace(yaml, std::regex("- id: 1 "), "- id: " + id() + " ");
     yaml = std::regex_replace(yaml, std::regex("priority: 80"), "priority: 0");
     yaml = std::regex_replace(yaml, std::regex("lock_memory: true"), "lock_memory: false");
     yaml = std::regex_replace(
@@ -79,8 +81,11 @@ class EndToEnd : public ::testing::Test {
     return done;
   }
 
+  std::string id() const { return std::to_string(actuator_); }
+
   std::string base_;
   dds_domainid_t domain_ = 0;
+  std::uint32_t actuator_ = 0;
   std::vector<pid_t> children_;
 };
 
@@ -117,13 +122,13 @@ TEST_F(EndToEnd, ListAndStatus) {
   start_service();
   const Completed list = isactl({"--timeout-s", "20", "--json", "list"});
   EXPECT_EQ(list.exit_code, 0) << list.err;
-  EXPECT_NE(list.out.find("\"actuator_id\":1"), std::string::npos) << list.out;
+  EXPECT_NE(list.out.find("\"actuator_id\":" + id()), std::string::npos) << list.out;
   EXPECT_NE(list.out.find("\"name\":\"rig\""), std::string::npos) << list.out;
   EXPECT_NE(list.out.find("\"owner\":\"nobody\""), std::string::npos) << list.out;
 
-  const Completed status = isactl({"--actuator", "1", "status"});
+  const Completed status = isactl({"--actuator", id(), "status"});
   EXPECT_EQ(status.exit_code, 0) << status.err;
-  EXPECT_NE(status.out.find("actuator 1 (rig), simulated backend"), std::string::npos)
+  EXPECT_NE(status.out.find("actuator " + id() + " (rig), simulated backend"), std::string::npos)
       << status.out;
   EXPECT_TRUE(std::regex_search(status.out, std::regex("state +disabled"))) << status.out;
 }
@@ -131,10 +136,13 @@ TEST_F(EndToEnd, ListAndStatus) {
 TEST_F(EndToEnd, UnknownActuatorExitCodeAndMessage) {
   start_service();
   isa::client::Client observer(domain_);
-  ASSERT_TRUE(observer.wait_for_status(kActuator, 20s).has_value());
-  const Completed r = isactl({"--actuator", "9", "--timeout-s", "1", "status"});
+  ASSERT_TRUE(observer.wait_for_status(actuator_, 20s).has_value());
+  const std::string unknown = std::to_string(actuator_ + 1);
+  const Completed r = isactl({"--actuator", unknown, "--timeout-s", "1", "status"});
   EXPECT_EQ(r.exit_code, 5) << r.err;
-  EXPECT_NE(r.err.find("actuator_id = 9 was not seen on the domain"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("actuator_id = " + unknown + " was not seen on the domain"),
+            std::string::npos)
+      << r.err;
 }
 
 TEST_F(EndToEnd, NoServiceTimesOut) {
@@ -144,7 +152,7 @@ TEST_F(EndToEnd, NoServiceTimesOut) {
 }
 
 TEST_F(EndToEnd, UsageErrorsNameTheFlag) {
-  const Completed r = isactl({"--actuator", "1", "move", "--to-mm", "nan"});
+  const Completed r = isactl({"--actuator", id(), "move", "--to-mm", "nan"});
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--to-mm = nan"), std::string::npos) << r.err;
   EXPECT_EQ(isactl({"move"}).exit_code, 2);  // --to-mm is required
@@ -153,14 +161,14 @@ TEST_F(EndToEnd, UsageErrorsNameTheFlag) {
 TEST_F(EndToEnd, StateCommandsThroughIsactlInOneRun) {
   start_service();
   isa::client::Client observer(domain_);
-  ASSERT_TRUE(observer.wait_for_status(kActuator, 20s).has_value());
+  ASSERT_TRUE(observer.wait_for_status(actuator_, 20s).has_value());
   // ACTIVATE from DISABLED is a state error: exit 3 with the service's code.
-  const Completed wrong = isactl({"--actuator", "1", "run", "claim", "activate"});
+  const Completed wrong = isactl({"--actuator", id(), "run", "claim", "activate"});
   EXPECT_EQ(wrong.exit_code, 3) << wrong.err;
   EXPECT_NE(wrong.err.find("rejected_state"), std::string::npos) << wrong.err;
 
   const Completed r =
-      isactl({"--actuator", "1", "--json", "run", "claim", "enable", "activate", "hold"});
+      isactl({"--actuator", id(), "--json", "run", "claim", "enable", "activate", "hold"});
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("\"state_before\":\"disabled\",\"state_after\":\"hold\""), std::string::npos)
       << r.out;
@@ -172,17 +180,17 @@ TEST_F(EndToEnd, TuneThroughIsactl) {
   start_service();
   // lambda 400 Hz is beyond the allowed 150 Hz: the service's reason names the field.
   const Completed bad =
-      isactl({"--actuator", "1", "--timeout-s", "20", "--claim", "tune", "--lambda-hz", "400"});
+      isactl({"--actuator", id(), "--timeout-s", "20", "--claim", "tune", "--lambda-hz", "400"});
   EXPECT_EQ(bad.exit_code, 3) << bad.err;
   EXPECT_NE(bad.err.find("lambda_rad_s"), std::string::npos) << bad.err;
 
-  const Completed good = isactl({"--actuator", "1", "--claim", "tune", "--lambda-hz", "40"});
+  const Completed good = isactl({"--actuator", id(), "--claim", "tune", "--lambda-hz", "40"});
   EXPECT_EQ(good.exit_code, 0) << good.err;
   isa::client::Client observer(domain_);
   const auto deadline = Clock::now() + 10s;
   double lambda_rad_s = 0.0;
   while (std::abs(lambda_rad_s - 2.0 * std::numbers::pi * 40.0) > 1e-9 && Clock::now() < deadline) {
-    if (auto status = observer.wait_for_status(kActuator, 1s))
+    if (auto status = observer.wait_for_status(actuator_, 1s))
       lambda_rad_s = status->smc.lambda_rad_s;
     std::this_thread::sleep_for(50ms);
   }
@@ -192,16 +200,16 @@ TEST_F(EndToEnd, TuneThroughIsactl) {
 TEST_F(EndToEnd, WatchPrintsTelemetryLines) {
   start_service();
   const Completed r =
-      isactl({"--actuator", "1", "--timeout-s", "20", "--json", "watch", "--duration-s", "0.5"});
+      isactl({"--actuator", id(), "--timeout-s", "20", "--json", "watch", "--duration-s", "0.5"});
   EXPECT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("\"actuator_id\":1,"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"actuator_id\":" + id() + ","), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("\"state\":\"disabled\""), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("\"piston_position_m\":"), std::string::npos) << r.out;
 }
 
 TEST_F(EndToEnd, CommandsWithoutAClaimAreRejected) {
   start_service();
-  const Completed r = isactl({"--actuator", "1", "--timeout-s", "20", "enable"});
+  const Completed r = isactl({"--actuator", id(), "--timeout-s", "20", "enable"});
   EXPECT_EQ(r.exit_code, 3) << r.err;
   EXPECT_NE(r.err.find("rejected_not_owner"), std::string::npos) << r.err;
 }
@@ -209,20 +217,20 @@ TEST_F(EndToEnd, CommandsWithoutAClaimAreRejected) {
 TEST_F(EndToEnd, LibraryClaimEnableActivateMoveReachesTarget) {
   start_service();
   isa::client::Client client(domain_, "end-to-end");
-  isa::client::TelemetrySubscription telemetry(client, {kActuator});
-  ASSERT_TRUE(client.wait_for_status(kActuator, 20s).has_value());
-  const isa::client::OwnershipResult claimed = client.claim(kActuator, 10s);
+  isa::client::TelemetrySubscription telemetry(client, {actuator_});
+  ASSERT_TRUE(client.wait_for_status(actuator_, 20s).has_value());
+  const isa::client::OwnershipResult claimed = client.claim(actuator_, 10s);
   ASSERT_EQ(claimed.code, isa_v1_RESULT_ACCEPTED) << claimed.reason;
   EXPECT_EQ(claimed.owner_client_id, client.client_id());
-  ASSERT_EQ(client.command(kActuator, isa_v1_STATE_COMMAND_ENABLE, 10s).state_after,
+  ASSERT_EQ(client.command(actuator_, isa_v1_STATE_COMMAND_ENABLE, 10s).state_after,
             isa_v1_STATE_HOLD);
-  ASSERT_EQ(client.command(kActuator, isa_v1_STATE_COMMAND_ACTIVATE, 10s).state_after,
+  ASSERT_EQ(client.command(actuator_, isa_v1_STATE_COMMAND_ACTIVATE, 10s).state_after,
             isa_v1_STATE_ACTIVE);
   const std::optional<isa_v1_Telemetry> start = latest_telemetry(telemetry);
   ASSERT_TRUE(start.has_value());
   const double target_m = start->piston_position_m + 0.004;
   const isa::client::MotionResult moved =
-      client.run_motion(kActuator, isa::client::move_to(target_m), 10s, 10s);
+      client.run_motion(actuator_, isa::client::move_to(target_m), 10s, 10s);
   ASSERT_EQ(moved.code, isa_v1_RESULT_COMPLETED) << moved.reason;
   double last_m = NAN;
   EXPECT_TRUE(settles_at(telemetry, target_m, 5s, last_m))
@@ -231,7 +239,7 @@ TEST_F(EndToEnd, LibraryClaimEnableActivateMoveReachesTarget) {
 
 TEST_F(EndToEnd, IsactlMovePrintsStepMetrics) {
   start_service();
-  const Completed r = isactl({"--actuator", "1", "--timeout-s", "20", "--json", "run", "claim",
+  const Completed r = isactl({"--actuator", id(), "--timeout-s", "20", "--json", "run", "claim",
                               "enable", "activate", "move --to-mm 50", "step --to-mm 54"});
   ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
   // The step's own JSON line: its step metrics.
@@ -253,34 +261,34 @@ TEST_F(EndToEnd, SecondClientIsRejected) {
   start_service();
   isa::client::Client owner(domain_, "the-owner");
   isa::client::Client other(domain_, "the-other");
-  ASSERT_TRUE(owner.wait_for_status(kActuator, 20s).has_value());
-  ASSERT_EQ(owner.claim(kActuator, 10s).code, isa_v1_RESULT_ACCEPTED);
-  const isa::client::OwnershipResult refused = other.claim(kActuator, 10s);
+  ASSERT_TRUE(owner.wait_for_status(actuator_, 20s).has_value());
+  ASSERT_EQ(owner.claim(actuator_, 10s).code, isa_v1_RESULT_ACCEPTED);
+  const isa::client::OwnershipResult refused = other.claim(actuator_, 10s);
   EXPECT_EQ(refused.code, isa_v1_RESULT_REJECTED_NOT_OWNER);
   EXPECT_NE(refused.reason.find("the-owner"), std::string::npos) << refused.reason;
   const isa::client::StateCommandResult enable =
-      other.command(kActuator, isa_v1_STATE_COMMAND_ENABLE, 10s);
+      other.command(actuator_, isa_v1_STATE_COMMAND_ENABLE, 10s);
   EXPECT_EQ(enable.code, isa_v1_RESULT_REJECTED_NOT_OWNER) << enable.reason;
   EXPECT_EQ(enable.state_after, isa_v1_STATE_DISABLED);
-  EXPECT_EQ(owner.command(kActuator, isa_v1_STATE_COMMAND_ENABLE, 10s).code,
+  EXPECT_EQ(owner.command(actuator_, isa_v1_STATE_COMMAND_ENABLE, 10s).code,
             isa_v1_RESULT_ACCEPTED);
 }
 
 TEST_F(EndToEnd, KilledOwnersLeaseFreesTheActuator) {
   start_service();
   isa::client::Client observer(domain_, "observer");
-  ASSERT_TRUE(observer.wait_for_status(kActuator, 20s).has_value());
+  ASSERT_TRUE(observer.wait_for_status(actuator_, 20s).has_value());
   // An isactl that claims and then holds the claim while it watches.
   const pid_t owner = start_isactl(
-      {"--actuator", "1", "--timeout-s", "20", "run", "claim", "watch --duration-s 60"});
+      {"--actuator", id(), "--timeout-s", "20", "run", "claim", "watch --duration-s 60"});
   auto owner_id = [&] {
-    const std::optional<isa_v1_OwnershipStatus> s = observer.ownership(kActuator);
+    const std::optional<isa_v1_OwnershipStatus> s = observer.ownership(actuator_);
     return s ? s->owner_client_id : 0;
   };
   const auto claim_deadline = Clock::now() + 20s;
   while (owner_id() == 0 && Clock::now() < claim_deadline) std::this_thread::sleep_for(20ms);
   ASSERT_NE(owner_id(), 0u) << read_text(base_ + ".err");
-  EXPECT_EQ(observer.claim(kActuator, 10s).code, isa_v1_RESULT_REJECTED_NOT_OWNER);
+  EXPECT_EQ(observer.claim(actuator_, 10s).code, isa_v1_RESULT_REJECTED_NOT_OWNER);
 
   ASSERT_EQ(kill(owner, SIGKILL), 0);
   const auto killed = Clock::now();
@@ -288,7 +296,7 @@ TEST_F(EndToEnd, KilledOwnersLeaseFreesTheActuator) {
   const double freed_s = std::chrono::duration<double>(Clock::now() - killed).count();
   EXPECT_EQ(owner_id(), 0u) << "still owned " << freed_s << " s after SIGKILL";
   std::printf("lease freed the actuator %.2f s after SIGKILL of its owner\n", freed_s);
-  EXPECT_EQ(observer.claim(kActuator, 10s).code, isa_v1_RESULT_ACCEPTED);
+  EXPECT_EQ(observer.claim(actuator_, 10s).code, isa_v1_RESULT_ACCEPTED);
 }
 
 }  // namespace
