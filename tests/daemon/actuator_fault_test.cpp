@@ -60,7 +60,12 @@ TEST_P(ActuatorFault, SupplyLossLatchesTheSafeStateAtOnceAndResetStartsAfresh) {
   mode(service::State::kHold);
   run(0.1);
   mode(service::State::kActive);
-  actuator_.setpoint_in.write(SetpointCommand{0.055, epoch_, true});
+  SetpointCommand setpoint;
+  setpoint.setpoint.position_m = 0.055;
+  setpoint.setpoint.use_generator = true;
+  setpoint.arrival_ns = static_cast<std::int64_t>(cycle_) * 100'000;
+  setpoint.epoch = epoch_;
+  actuator_.setpoint_in.write(setpoint);
   const TelemetrySample before = run(0.3);
   ASSERT_EQ(before.active_faults, 0u);
   ASSERT_NEAR(before.estimate.position_m, 0.055, 1e-4);

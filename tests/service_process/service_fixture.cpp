@@ -67,7 +67,8 @@ bool TestClient::connect(std::chrono::milliseconds timeout) {
   return command_writer_.wait_for_readers(1, t) && setpoint_writer_.wait_for_readers(1, t) &&
          tuning_writer_.wait_for_readers(1, t) && ownership_writer_.wait_for_readers(1, t) &&
          result_reader_.wait_for_writers(1, t) && tuning_result_reader_.wait_for_writers(1, t) &&
-         ownership_status_reader_.wait_for_writers(1, t) && status_reader_.wait_for_writers(1, t);
+         ownership_status_reader_.wait_for_writers(1, t) && status_reader_.wait_for_writers(1, t) &&
+         motion_writer_.wait_for_readers(1, t) && motion_result_reader_.wait_for_writers(1, t);
 }
 
 std::optional<isa_v1_OwnershipStatus> TestClient::ownership(isa_v1_OwnershipAction action,
@@ -118,6 +119,47 @@ std::optional<isa_v1_TuningResult> TestClient::tune(isa_v1_TuningRequest request
   return result;
 }
 
+std::optional<MotionOutcome> TestClient::find_motion_result(std::uint64_t request_id,
+                                                            bool end) const {
+  for (const auto& [id, outcome] : motion_results_) {
+    if (id == request_id && (outcome.code != isa_v1_RESULT_ACCEPTED) == end) return outcome;
+  }
+  return std::nullopt;
+}
+
+void TestClient::take_motion_results(std::chrono::milliseconds timeout, std::uint64_t request_id,
+                                     bool end) {
+  wait_for(motion_result_reader_, participant_, timeout, [&](const isa_v1_MotionResult& r) {
+    if (r.client_id != client_id_) return false;
+    motion_results_.emplace_back(
+        r.request_id,
+        MotionOutcome{r.code, r.reason, {r.sweep._buffer, r.sweep._buffer + r.sweep._length}});
+    // Waiting for the first result, any result of the request will do.
+    return r.request_id == request_id && (!end || r.code != isa_v1_RESULT_ACCEPTED);
+  });
+}
+
+std::optional<MotionOutcome> TestClient::motion(isa_v1_MotionCommand command, bool until_end,
+                                                std::chrono::milliseconds timeout) {
+  command.actuator_id = command.actuator_id == 0 ? kActuatorId : command.actuator_id;
+  command.client_id = client_id_;
+  command.request_id = next_request_id();
+  if (motion_writer_.write(command) < 0) return std::nullopt;
+  // A rejection is the first and only result; an accepted motion's end may come at once.
+  take_motion_results(timeout, command.request_id, false);
+  std::optional<MotionOutcome> first = find_motion_result(command.request_id, false);
+  if (!first) first = find_motion_result(command.request_id, true);
+  if (!first || !until_end || first->code != isa_v1_RESULT_ACCEPTED) return first;
+  return motion_end(command.request_id, timeout);
+}
+
+std::optional<MotionOutcome> TestClient::motion_end(std::uint64_t request_id,
+                                                    std::chrono::milliseconds timeout) {
+  if (auto seen = find_motion_result(request_id, true)) return seen;
+  take_motion_results(timeout, request_id, true);
+  return find_motion_result(request_id, true);
+}
+
 bool TestClient::claim_and_activate() {
   const auto claimed = ownership(isa_v1_OWNERSHIP_CLAIM);
   if (!claimed || claimed->owner_client_id != client_id_) return false;
@@ -156,6 +198,12 @@ std::optional<isa_v1_Telemetry> TestClient::next_telemetry(std::chrono::millisec
     return true;
   });
   return found;
+}
+
+std::optional<isa_v1_Telemetry> TestClient::fresh_telemetry(std::chrono::milliseconds timeout) {
+  while (telemetry_reader_.take() > 0) {
+  }
+  return next_telemetry(timeout);
 }
 
 // ---- ServiceProcess -------------------------------------------------------------------------

@@ -30,8 +30,8 @@ pid_t spawn(const std::vector<std::string>& args);
 std::optional<int> wait_exit(pid_t pid, std::chrono::milliseconds timeout);
 std::int64_t monotonic_ns();
 
-// Waits on a waitset for samples of `reader`, calling pred on each valid one until it
-// returns true; false on timeout.
+// Waits on a waitset for samples of `reader`, calling pred on each valid one, until pred has
+// returned true (for a sample of the batch just taken); false on timeout.
 template <class T, class Pred>
 bool wait_for(idl::Reader<T>& reader, const idl::Participant& participant,
               std::chrono::milliseconds timeout, Pred&& pred) {
@@ -45,8 +45,9 @@ bool wait_for(idl::Reader<T>& reader, const idl::Participant& participant,
     const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - Clock::now());
     waitset.wait(left.count());
     while (!found && reader.take() > 0) {
+      // Every sample of the batch goes to pred (it may keep them): the batch is taken.
       reader.for_each_valid([&](const T& sample, const dds_sample_info_t&) {
-        if (!found && pred(sample)) found = true;
+        if (pred(sample)) found = true;
       });
     }
   }
@@ -55,6 +56,13 @@ bool wait_for(idl::Reader<T>& reader, const idl::Participant& participant,
 }
 
 // One client of the service: its own participant, every endpoint it needs, matched.
+// A MotionResult copied out of the reader's buffers.
+struct MotionOutcome {
+  isa_v1_ResultCode code = isa_v1_RESULT_ACCEPTED;
+  std::string reason;
+  std::vector<isa_v1_SweepPoint> sweep;
+};
+
 class TestClient {
  public:
   TestClient(dds_domainid_t domain, std::uint64_t client_id, std::string name);
@@ -71,17 +79,27 @@ class TestClient {
                                                    std::chrono::milliseconds timeout = 10s);
   std::optional<isa_v1_TuningResult> tune(isa_v1_TuningRequest request,
                                           std::chrono::milliseconds timeout = 10s);
+  // Sends a motion command; its first result (ACCEPTED or a rejection), and with
+  // `until_end` then its end (COMPLETED / ABORTED). nullopt: nothing within the timeout.
+  std::optional<MotionOutcome> motion(isa_v1_MotionCommand command, bool until_end,
+                                      std::chrono::milliseconds timeout = 10s);
+  // The end of the motion with this request id.
+  std::optional<MotionOutcome> motion_end(std::uint64_t request_id,
+                                          std::chrono::milliseconds timeout);
   // Claim, enable, activate: true when ACTIVE.
   bool claim_and_activate();
   void send_setpoint(double position_m, std::uint32_t actuator = kActuatorId);
   // The next Status of the actuator that satisfies pred.
   std::optional<isa_v1_Status> wait_status(std::chrono::milliseconds timeout,
                                            const std::function<bool(const isa_v1_Status&)>& pred);
-  // The next telemetry sample of the actuator.
+  // The next telemetry sample of the actuator (the oldest the reader holds).
   std::optional<isa_v1_Telemetry> next_telemetry(std::chrono::milliseconds timeout);
+  // A sample published after this call: the reader's backlog is dropped first.
+  std::optional<isa_v1_Telemetry> fresh_telemetry(std::chrono::milliseconds timeout);
 
   std::uint64_t client_id() const { return client_id_; }
   std::uint64_t next_request_id() { return ++request_id_; }
+  std::uint64_t last_request_id() const { return request_id_; }
   idl::Participant& participant() { return participant_; }
   idl::Writer<isa_v1_Setpoint>& setpoint_writer() { return setpoint_writer_; }
 
@@ -90,6 +108,10 @@ class TestClient {
   std::string name_;
   std::uint64_t request_id_ = 0;
   std::uint64_t setpoint_sequence_ = 0;
+  // Every MotionResult of ours taken so far, by request id (a wait for one takes others).
+  std::vector<std::pair<std::uint64_t, MotionOutcome>> motion_results_;
+  std::optional<MotionOutcome> find_motion_result(std::uint64_t request_id, bool end) const;
+  void take_motion_results(std::chrono::milliseconds timeout, std::uint64_t request_id, bool end);
   idl::Participant participant_;
   idl::Topic<isa_v1_Status> status_topic_{participant_};
   idl::Topic<isa_v1_Telemetry> telemetry_topic_{participant_};
@@ -100,6 +122,8 @@ class TestClient {
   idl::Topic<isa_v1_TuningResult> tuning_result_topic_{participant_};
   idl::Topic<isa_v1_OwnershipRequest> ownership_topic_{participant_};
   idl::Topic<isa_v1_OwnershipStatus> ownership_status_topic_{participant_};
+  idl::Topic<isa_v1_MotionCommand> motion_topic_{participant_};
+  idl::Topic<isa_v1_MotionResult> motion_result_topic_{participant_};
   idl::Reader<isa_v1_Status> status_reader_{participant_, status_topic_, 16};
   idl::Reader<isa_v1_Telemetry> telemetry_reader_{participant_, telemetry_topic_, 64};
   idl::Reader<isa_v1_StateCommandResult> result_reader_{participant_, result_topic_, 16};
@@ -110,6 +134,8 @@ class TestClient {
   idl::Writer<isa_v1_Setpoint> setpoint_writer_{participant_, setpoint_topic_};
   idl::Writer<isa_v1_TuningRequest> tuning_writer_{participant_, tuning_topic_};
   idl::Writer<isa_v1_OwnershipRequest> ownership_writer_{participant_, ownership_topic_};
+  idl::Writer<isa_v1_MotionCommand> motion_writer_{participant_, motion_topic_};
+  idl::Reader<isa_v1_MotionResult> motion_result_reader_{participant_, motion_result_topic_, 16};
 };
 
 class ServiceProcess : public ::testing::Test {

@@ -15,10 +15,27 @@ control::StateEstimator::Params estimator_params(double period_s) {
   return params;
 }
 
-// STOPPING counts as at rest once the demand has settled on its target.
-constexpr double kRestVelocity_m_s = 1e-4;
-constexpr double kRestAcceleration_m_s2 = 1e-2;
-constexpr double kRestPosition_m = 1e-5;
+motion::DemandPipeline::Params pipeline_params(const service::ActuatorConfig& config) {
+  motion::DemandPipeline::Params params;
+  params.source = config.tuning.demand_source;
+  params.motion.soft_limits = {config.soft_limits.min_position_m,
+                               config.soft_limits.max_position_m};
+  params.motion.stop_deceleration_m_s2 = config.supervision.stop_deceleration_m_s2;
+  return params;
+}
+
+motion::PipelineMode pipeline_mode(service::State state) {
+  switch (state) {
+    case service::State::kHold:
+      return motion::PipelineMode::kHold;
+    case service::State::kActive:
+      return motion::PipelineMode::kActive;
+    case service::State::kStopping:
+      return motion::PipelineMode::kStopping;
+    default:
+      return motion::PipelineMode::kOpenLoop;
+  }
+}
 
 }  // namespace
 
@@ -32,100 +49,115 @@ Actuator::Actuator(const service::ActuatorConfig& config, const service::RtOptio
       linear_(model_, config.tuning.linear),
       selector_(model_, smc_, linear_, config.tuning.controller,
                 control::ControllerSelector::Params{}),
-      shaper_(model_, control::DemandShaper::Params{}, config.tuning.demand_source),
+      pipeline_(model_, pipeline_params(config)),
       monitor_(config.supervision, config.plant, rt.period_s),
       retract_spool_m_(
-          supervision::retract_spool_command_m(config.supervision, config.plant.valve)) {
-  shaper_.reset(plant_.sensor_frame().piston_position_m);
-}
-
-double Actuator::clamp_to_soft_limits(double position_m) const {
-  return std::clamp(position_m, config_.soft_limits.min_position_m,
-                    config_.soft_limits.max_position_m);
-}
+          supervision::retract_spool_command_m(config.supervision, config.plant.valve)) {}
 
 void Actuator::apply(const ActiveTuning& tuning) {
   selector_.select(tuning.controller);
-  shaper_.select(tuning.demand_source);
+  pipeline_.select(tuning.demand_source);
   smc_.stage_validated_tuning(tuning.smc);
   linear_.stage_design(tuning.linear, tuning.linear_design);
 }
 
 void Actuator::enter(const ModeCommand& mode, const control::StateEstimate& estimate) {
-  const bool was_closed = service::loop_closed(mode_.state) && !fault_latched_;
   if (mode_.state == service::State::kFault && mode.state == service::State::kDisabled) {
     // RESET succeeded (the DDS side checked no cause is present): start afresh.
     fault_latched_ = false;
     latched_faults_ = 0;
     monitor_.reset();
   }
-  switch (mode.state) {
-    case service::State::kHold:
-      if (was_closed) {
-        // From STOPPING (or ACTIVE): hold where the demand is, without a bump.
-        hold_position_m_ = clamp_to_soft_limits(shaper_.output().position_m);
-      } else {
-        hold_position_m_ = clamp_to_soft_limits(estimate.position_m);
-        shaper_.reset(estimate.position_m);
-        smc_.reset(shaper_.output());
-        linear_.reset();
-        selector_.reset();
-      }
-      break;
-    case service::State::kStopping: {
-      const control::Demand& d = shaper_.output();
-      const double decel = std::max(mode.stop_deceleration_m_s2, 1e-3);
-      stop_target_m_ = clamp_to_soft_limits(
-          d.position_m + d.velocity_m_s * std::abs(d.velocity_m_s) / (2 * decel));
-      break;
-    }
-    default:
-      break;
-  }
   mode_ = mode;
+  if (fault_latched_) return;  // the safe state owns the demand until the reset
+  const bool was_open = pipeline_.mode() == motion::PipelineMode::kOpenLoop;
+  pipeline_.enter(pipeline_mode(mode.state), estimate.position_m, mode.stop_deceleration_m_s2);
+  if (was_open && pipeline_.mode() == motion::PipelineMode::kHold) {
+    // The loop closes afresh: the controllers start from rest at the latched position.
+    smc_.reset(control::Demand{estimate.position_m, 0.0, 0.0, 0.0});
+    linear_.reset();
+    selector_.reset();
+  }
 }
 
-double Actuator::close_loop(double target_m, const plant::SensorFrame& frame,
+void Actuator::take_motion_requests(const control::StateEstimate& estimate) {
+  MotionRequest request;
+  while (motion_in.try_pop(request)) {
+    // The DDS side writes the mode before it queues a motion for it, but this side may read
+    // the mode mailbox just before the write and the queue just after: catch up first.
+    ModeCommand mode;
+    if (request.epoch > mode_.epoch && mode_in.read_new(mode) && mode.epoch != mode_.epoch)
+      enter(mode, estimate);
+    const bool current = request.epoch == mode_.epoch && !fault_latched_;
+    if (!current || !pipeline_.start_motion(request.spec, request.tag)) {
+      // The state changed between the DDS side's check and now.
+      motion_out.try_push(MotionUpdate{request.tag, motion::MotionPhase::kAborted,
+                                       "the actuator left ACTIVE before the motion started"});
+    }
+  }
+}
+
+void Actuator::publish_motion_events() {
+  MotionUpdate event;
+  while (pipeline_.pop_motion_event(event)) {
+    const auto points = pipeline_.motion().sweep_points();
+    if (event.phase == motion::MotionPhase::kCompleted && !points.empty()) {  // a sweep's
+      SweepResult result;
+      result.tag = event.tag;
+      result.count = static_cast<std::uint32_t>(points.size());
+      std::copy(points.begin(), points.end(), result.points.begin());
+      sweep_out.write(result);
+    }
+    // A full queue loses the update (the DDS side drains it every few ms; 64 deep).
+    motion_out.try_push(event);
+  }
+}
+
+double Actuator::close_loop(std::int64_t now_ns, const plant::SensorFrame& frame,
                             const control::StateEstimate& estimate, double dt,
                             std::uint32_t& limit_flags) {
-  const double clamped = clamp_to_soft_limits(target_m);
-  if (clamped != target_m) limit_flags |= service::bit(service::LimitFlag::kSoftStroke);
-  const control::Demand& demand = shaper_.step(clamped, frame, dt);
-  const double spool_m = selector_.step(frame, estimate, demand, dt).spool_demand_m;
+  const motion::DemandPipeline::Output& out =
+      pipeline_.step(now_ns, dt, frame, estimate.position_m);
+  if (out.soft_limited) limit_flags |= service::bit(service::LimitFlag::kSoftStroke);
+  if (out.setpoint_stale) limit_flags |= service::bit(service::LimitFlag::kSetpointStale);
+  const double spool_m = selector_.step(frame, estimate, out.demand, dt).spool_demand_m;
   const bool saturated = selector_.kind() == control::ControllerKind::kSlidingMode
                              ? selector_.smc_output().spool_saturated
                              : selector_.linear_output().spool_saturated;
   if (saturated) limit_flags |= service::bit(service::LimitFlag::kSpoolSaturated);
-  at_rest_ = std::abs(demand.velocity_m_s) < kRestVelocity_m_s &&
-             std::abs(demand.acceleration_m_s2) < kRestAcceleration_m_s2 &&
-             std::abs(demand.position_m - clamped) < kRestPosition_m;
   return spool_m;
 }
 
 void Actuator::latch_fault(service::FaultSet faults, const control::StateEstimate& estimate) {
-  const bool was_closed = service::loop_closed(mode_.state);
+  const bool was_closed = pipeline_.mode() != motion::PipelineMode::kOpenLoop;
   latched_faults_ |= faults;
   if (fault_latched_) return;
   fault_latched_ = true;
+  pipeline_.abort_motion("fault");
   // "hold" closes the loop on where the piston is (not on the demand: a following error
   // would carry on), and only if the loop was closed when the fault came.
   hold_in_fault_ = was_closed;
-  hold_position_m_ = clamp_to_soft_limits(estimate.position_m);
-  shaper_.reset(hold_position_m_);
+  pipeline_.enter(motion::PipelineMode::kOpenLoop, estimate.position_m, 0.0);
+  if (hold_in_fault_) {
+    pipeline_.enter(motion::PipelineMode::kHold, estimate.position_m, 0.0);
+    smc_.reset(control::Demand{estimate.position_m, 0.0, 0.0, 0.0});
+  }
 }
 
-double Actuator::safe_command(const plant::SensorFrame& frame,
+double Actuator::safe_command(std::int64_t now_ns, const plant::SensorFrame& frame,
                               const control::StateEstimate& estimate, double dt,
                               std::uint32_t& limit_flags) {
   switch (supervision::safe_action(config_.safe_state, latched_faults_)) {
     case supervision::SafeAction::kHoldPosition:
-      if (hold_in_fault_) return close_loop(hold_position_m_, frame, estimate, dt, limit_flags);
-      return 0.0;
+      if (hold_in_fault_) return close_loop(now_ns, frame, estimate, dt, limit_flags);
+      break;
     case supervision::SafeAction::kRetract:
       return retract_spool_m_;
     case supervision::SafeAction::kNullSpool:
       break;
   }
+  pipeline_.enter(motion::PipelineMode::kOpenLoop, estimate.position_m, 0.0);
+  pipeline_.step(now_ns, dt, frame, estimate.position_m);
   return 0.0;
 }
 
@@ -133,43 +165,39 @@ void Actuator::step(const rt::CycleInfo& info, service::FaultSet loop_faults,
                     TelemetrySample* telemetry) {
   const plant::SensorFrame frame = plant_.sensor_frame();  // a copy: advance() overwrites it
   const double dt = static_cast<double>(info.periods) * period_s_;
+  const std::int64_t now_ns = info.scheduled_ns;
   const control::StateEstimate estimate = estimator_.step(frame, dt);
 
   ModeCommand mode;
   if (mode_in.read_new(mode) && mode.epoch != mode_.epoch) enter(mode, estimate);
-  SetpointCommand setpoint;
-  if (setpoint_in.read_new(setpoint)) setpoint_ = setpoint;
   TuningCommand tuning;
   if (tuning_in.read_new(tuning)) apply(tuning.tuning);
+  SetpointCommand setpoint;
+  if (setpoint_in.read_new(setpoint) && setpoint.epoch == mode_.epoch && !fault_latched_)
+    pipeline_.push_setpoint(setpoint.setpoint, setpoint.arrival_ns);
+  take_motion_requests(estimate);
 
-  at_rest_ = false;
   std::uint32_t limit_flags = 0;
   if (fault_latched_) {
     // The safe state at once, without waiting for the DDS side to confirm FAULT.
-    spool_command_m_ = safe_command(frame, estimate, dt, limit_flags);
+    spool_command_m_ = safe_command(now_ns, frame, estimate, dt, limit_flags);
   } else if (service::loop_closed(mode_.state)) {
-    double target = hold_position_m_;
-    if (mode_.state == service::State::kActive && setpoint_.valid &&
-        setpoint_.epoch == mode_.epoch) {
-      target = setpoint_.position_m;
-    } else if (mode_.state == service::State::kStopping) {
-      target = stop_target_m_;
-    }
-    spool_command_m_ = close_loop(target, frame, estimate, dt, limit_flags);
+    spool_command_m_ = close_loop(now_ns, frame, estimate, dt, limit_flags);
   } else {
     // INIT, DISABLED: valve at null; the demand follows the piston so that HOLD starts where
     // it stands.
-    shaper_.reset(estimate.position_m);
+    pipeline_.step(now_ns, dt, frame, estimate.position_m);
     spool_command_m_ = 0.0;
   }
   const service::FaultSet faults =
-      monitor_.step(frame, estimate, shaper_.output(), spool_command_m_,
+      monitor_.step(frame, estimate, pipeline_.output().demand, spool_command_m_,
                     service::loop_closed(mode_.state) && !fault_latched_, dt) |
       loop_faults;
   if (faults != 0) {
     latch_fault(faults, estimate);
     if (!std::isfinite(spool_command_m_)) spool_command_m_ = 0.0;
   }
+  publish_motion_events();
 
   plant_.apply_valve_command(spool_command_m_);
   for (std::uint32_t i = 0; i < info.periods; ++i) plant_.advance();
@@ -180,7 +208,7 @@ void Actuator::step(const rt::CycleInfo& info, service::FaultSet loop_faults,
     telemetry->frame = frame;
     telemetry->estimate = estimate;
     telemetry->mass_ratio = estimator_.output().mass_ratio;
-    telemetry->demand = shaper_.output();
+    telemetry->demand = pipeline_.output().demand;
     telemetry->smc = selector_.smc_output();
     telemetry->controller = selector_.kind();
     telemetry->transfer_offset_m = selector_.output().transfer_offset_m;
@@ -188,7 +216,8 @@ void Actuator::step(const rt::CycleInfo& info, service::FaultSet loop_faults,
     telemetry->state = mode_.state;
     telemetry->limit_flags = limit_flags;
     telemetry->active_faults = faults;
-    feedback_out.write(RtFeedback{mode_.epoch, at_rest_, estimate.position_m, faults});
+    const bool at_rest = !fault_latched_ && pipeline_.output().at_rest;
+    feedback_out.write(RtFeedback{mode_.epoch, at_rest, estimate.position_m, faults});
   }
 }
 

@@ -1,5 +1,6 @@
 // One hosted actuator on the RT side: its backend (the simulated plant), the controllers' own
-// nominal model, the state estimator, the demand shaper and the sliding mode controller, and
+// nominal model, the state estimator, the demand pipeline (setpoints, motions, stops), the
+// controllers (SMC and linear, one selected), the fault monitor and safe state, and
 // the mailboxes through which the non-RT side drives it.
 //
 // Who decides what: the state machine lives on the non-RT (DDS) side, which validates every
@@ -11,19 +12,21 @@
 // the constructor is not (it throws config::ConfigError on bad parameters).
 #pragma once
 
+#include <array>
 #include <cstdint>
 
 #include "isa/control/controller_selector.hpp"
 #include "isa/control/demand.hpp"
-#include "isa/control/demand_shaper.hpp"
 #include "isa/control/linear_controller.hpp"
 #include "isa/control/nominal_model.hpp"
 #include "isa/control/sliding_mode_controller.hpp"
 #include "isa/control/state_estimator.hpp"
+#include "isa/motion/demand_pipeline.hpp"
 #include "isa/plant/sensor_frame.hpp"
 #include "isa/plant/simulated_plant.hpp"
 #include "isa/rt/latest_value.hpp"
 #include "isa/rt/periodic_loop.hpp"
+#include "isa/rt/spsc_ring.hpp"
 #include "isa/service/fault.hpp"
 #include "isa/service/service_config.hpp"
 #include "isa/service/state_machine.hpp"
@@ -42,9 +45,27 @@ struct ModeCommand {
 
 // Non-RT -> RT: the newest validated setpoint, valid only in the ACTIVE epoch it was sent in.
 struct SetpointCommand {
-  double position_m = 0.0;
+  motion::TimedSetpoint setpoint;
+  std::int64_t arrival_ns = 0;  // when the DDS side took it (service time base)
   std::uint64_t epoch = 0;
-  bool valid = false;
+};
+
+// Non-RT -> RT through a bounded queue: a validated motion command.
+struct MotionRequest {
+  motion::MotionSpec spec;
+  std::uint64_t tag = 0;  // the DDS side's handle for its results
+  std::uint64_t epoch = 0;
+};
+
+// RT -> non-RT through a bounded queue: a motion's phase change (MotionEvent's reason is a
+// static string).
+using MotionUpdate = motion::MotionEvent;
+
+// RT -> non-RT: the points of the last completed sweep, written before its kCompleted event.
+struct SweepResult {
+  std::uint64_t tag = 0;
+  std::uint32_t count = 0;
+  std::array<motion::SweepPoint, motion::kMaxSweepPoints> points{};
 };
 
 // RT -> non-RT, at the telemetry rate.
@@ -101,19 +122,24 @@ class Actuator {
   rt::LatestValue<ModeCommand> mode_in;
   rt::LatestValue<SetpointCommand> setpoint_in;
   rt::LatestValue<TuningCommand> tuning_in;
+  rt::SpscRing<MotionRequest, 16> motion_in;
+  rt::SpscRing<MotionUpdate, 64> motion_out;
+  rt::LatestValue<SweepResult> sweep_out;
   rt::LatestValue<RtFeedback> feedback_out;
 
  private:
   void enter(const ModeCommand& mode, const control::StateEstimate& estimate);
   void apply(const ActiveTuning& tuning);
-  // One closed-loop period towards target_m (clamped to the soft limits): the spool command.
-  double close_loop(double target_m, const plant::SensorFrame& frame,
+  // One closed-loop period following the demand pipeline: the spool command.
+  double close_loop(std::int64_t now_ns, const plant::SensorFrame& frame,
                     const control::StateEstimate& estimate, double dt, std::uint32_t& limit_flags);
+  void take_motion_requests(const control::StateEstimate& estimate);
+  void publish_motion_events();
   // The first fault latches the safe state here, before the DDS side has seen it.
   void latch_fault(service::FaultSet faults, const control::StateEstimate& estimate);
-  double safe_command(const plant::SensorFrame& frame, const control::StateEstimate& estimate,
-                      double dt, std::uint32_t& limit_flags);
-  double clamp_to_soft_limits(double position_m) const;
+  double safe_command(std::int64_t now_ns, const plant::SensorFrame& frame,
+                      const control::StateEstimate& estimate, double dt,
+                      std::uint32_t& limit_flags);
 
   const service::ActuatorConfig& config_;
   double period_s_;
@@ -123,15 +149,11 @@ class Actuator {
   control::SlidingModeController smc_;
   control::LinearController linear_;
   control::ControllerSelector selector_;
-  control::DemandShaper shaper_;
+  motion::DemandPipeline pipeline_;
   supervision::FaultMonitor monitor_;
   double retract_spool_m_;
   ModeCommand mode_{};
-  SetpointCommand setpoint_{};
-  double hold_position_m_ = 0.0;
-  double stop_target_m_ = 0.0;
   double spool_command_m_ = 0.0;
-  bool at_rest_ = false;
   // Set by the first fault, cleared by the FAULT -> DISABLED of a successful RESET.
   bool fault_latched_ = false;
   bool hold_in_fault_ = false;  // the loop was closed when the fault came

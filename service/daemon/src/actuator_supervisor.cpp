@@ -3,9 +3,12 @@
 #include <spdlog/spdlog.h>
 #include <time.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <string_view>
+#include <utility>
 
 #include "isa/config/field_visitor.hpp"
 
@@ -18,6 +21,9 @@ std::int64_t monotonic_ns() {
 }
 
 namespace {
+
+// A setpoint's time_ns must be 0 or this close to the service's clock.
+constexpr std::int64_t kSetpointTimeWindow_ns = 10'000'000'000;
 
 template <std::size_t N>
 void copy_text(char (&out)[N], std::string_view text) {
@@ -36,10 +42,19 @@ ActiveTuning initial_tuning(const Actuator& actuator) {
           control::design_linear_controller(actuator.model(), t.linear)};
 }
 
+motion::MotionBounds motion_bounds(const service::ActuatorConfig& config) {
+  motion::MotionBounds bounds;
+  bounds.min_position_m = config.soft_limits.min_position_m;
+  bounds.max_position_m = config.soft_limits.max_position_m;
+  return bounds;  // the generator's caps: its defaults, as the RT side uses them
+}
+
 }  // namespace
 
 ActuatorSupervisor::ActuatorSupervisor(Actuator& actuator)
-    : actuator_(actuator), tuning_(initial_tuning(actuator)) {}
+    : actuator_(actuator),
+      tuning_(initial_tuning(actuator)),
+      motion_bounds_(motion_bounds(actuator.config())) {}
 
 Verdict ActuatorSupervisor::admit(std::uint64_t client_id, RequestTopic topic,
                                   std::uint64_t request_id) {
@@ -170,14 +185,113 @@ std::optional<std::string> ActuatorSupervisor::on_setpoint(const isa_v1_Setpoint
     return "the actuator is " + std::string(service::to_string(machine_.state())) +
            ": setpoints are followed in ACTIVE";
   }
-  last_setpoint_ns_ = monotonic_ns();
+  const std::int64_t now = monotonic_ns();
+  if (sp.time_ns != 0 && std::llabs(sp.time_ns - now) > kSetpointTimeWindow_ns) {
+    return "time_ns = " + std::to_string(sp.time_ns) + " is more than 10 s from the service's " +
+           "clock (now " + std::to_string(now) + "); 0 means now";
+  }
+  last_setpoint_ns_ = now;
   watchdog_armed_ = true;
-  setpoint_sequence_ = sp.sequence_number;
-  actuator_.setpoint_in.write(SetpointCommand{sp.position_m, epoch_, true});
+  const motion::TimedSetpoint timed{sp.time_ns,      sp.position_m,        sp.has_feed_forward,
+                                    sp.velocity_m_s, sp.acceleration_m_s2, sp.use_generator};
+  actuator_.setpoint_in.write(SetpointCommand{timed, now, epoch_});
   return std::nullopt;
 }
 
+const isa_v1_MotionResult& MotionReply::bind() {
+  message.sweep._buffer = sweep.empty() ? nullptr : sweep.data();
+  message.sweep._length = static_cast<std::uint32_t>(sweep.size());
+  message.sweep._maximum = message.sweep._length;
+  message.sweep._release = false;
+  return message;
+}
+
+MotionReply ActuatorSupervisor::on_motion(const isa_v1_MotionCommand& c) {
+  MotionReply reply;
+  isa_v1_MotionResult& r = reply.message;
+  r.actuator_id = c.actuator_id;
+  r.client_id = c.client_id;
+  r.request_id = c.request_id;
+  const Verdict verdict = admit(c.client_id, RequestTopic::kMotion, c.request_id);
+  if (!verdict.accepted()) {
+    r.code = verdict.code;
+    copy_text(r.reason, verdict.reason);
+    return reply;
+  }
+  if (!service::tracking(machine_.state())) {
+    r.code = isa_v1_RESULT_REJECTED_STATE;
+    copy_text(r.reason, "motion commands run in ACTIVE; the actuator is " +
+                            std::string(service::to_string(machine_.state())));
+    return reply;
+  }
+  const motion::MotionSpec spec{static_cast<motion::MotionKind>(c.kind),
+                                c.start_time_ns,
+                                c.target_position_m,
+                                c.max_velocity_m_s,
+                                c.max_acceleration_m_s2,
+                                c.max_jerk_m_s3,
+                                c.centre_position_m,
+                                c.amplitude_m,
+                                c.frequency_Hz,
+                                c.duration_s,
+                                c.start_frequency_Hz,
+                                c.stop_frequency_Hz,
+                                c.frequency_count,
+                                c.settle_cycles,
+                                c.measure_cycles};
+  if (const std::optional<std::string> problem = motion::validate(spec, motion_bounds_)) {
+    r.code = isa_v1_RESULT_REJECTED_INVALID;
+    copy_text(r.reason, *problem);
+    return reply;
+  }
+  const std::uint64_t tag = ++motion_tag_;
+  if (!actuator_.motion_in.try_push(MotionRequest{spec, tag, epoch_})) {
+    r.code = isa_v1_RESULT_REJECTED_BUSY;
+    copy_text(r.reason, "the RT side has 16 motion commands queued: retry");
+    return reply;
+  }
+  pending_motions_.push_back({tag, c.client_id, c.request_id});
+  watchdog_armed_ = false;  // the service generates the demand now, not a stream
+  r.code = isa_v1_RESULT_ACCEPTED;
+  copy_text(r.reason, "motion queued");
+  return reply;
+}
+
+void ActuatorSupervisor::collect_motion_updates() {
+  MotionUpdate update;
+  while (actuator_.motion_out.try_pop(update)) {
+    if (update.phase != motion::MotionPhase::kCompleted &&
+        update.phase != motion::MotionPhase::kAborted)
+      continue;  // waiting, running: ACCEPTED was already sent
+    const auto pending = std::find_if(pending_motions_.begin(), pending_motions_.end(),
+                                      [&](const PendingMotion& p) { return p.tag == update.tag; });
+    if (pending == pending_motions_.end()) continue;
+    MotionReply reply;
+    isa_v1_MotionResult& r = reply.message;
+    r.actuator_id = id();
+    r.client_id = pending->client_id;
+    r.request_id = pending->request_id;
+    r.code = update.phase == motion::MotionPhase::kCompleted ? isa_v1_RESULT_COMPLETED
+                                                             : isa_v1_RESULT_ABORTED;
+    copy_text(r.reason, update.reason);
+    const SweepResult& sweep = actuator_.sweep_out.read();
+    if (r.code == isa_v1_RESULT_COMPLETED && sweep.tag == update.tag) {
+      for (std::uint32_t i = 0; i < sweep.count; ++i) {
+        const motion::SweepPoint& p = sweep.points[i];
+        reply.sweep.push_back({p.frequency_Hz, p.gain, p.phase_rad});
+      }
+    }
+    pending_motions_.erase(pending);
+    motion_results_.push_back(std::move(reply));
+  }
+}
+
+std::vector<MotionReply> ActuatorSupervisor::take_motion_results() {
+  return std::exchange(motion_results_, {});
+}
+
 void ActuatorSupervisor::poll() {
+  collect_motion_updates();
   const RtFeedback& fb = actuator_.feedback_out.read();
   const service::FaultSet known = machine_.active_faults();
   const service::FaultSet appeared = fb.active_faults & ~known;

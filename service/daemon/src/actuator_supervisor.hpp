@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "actuator.hpp"
 #include "command_gate.hpp"
@@ -21,6 +22,15 @@ namespace isa::daemon {
 
 // CLOCK_MONOTONIC in ns: the service's time base (isa.idl).
 std::int64_t monotonic_ns();
+
+// A MotionResult and the storage its sweep sequence points into.
+struct MotionReply {
+  isa_v1_MotionResult message{};
+  std::vector<isa_v1_SweepPoint> sweep;
+
+  // The message, its sequence pointing at `sweep` (valid while this reply lives).
+  const isa_v1_MotionResult& bind();
+};
 
 class ActuatorSupervisor {
  public:
@@ -37,6 +47,11 @@ class ActuatorSupervisor {
   // Validates and forwards a setpoint; the rejection reason (for the log) or nothing.
   // Stale or repeated sequence numbers are dropped silently (isa.idl) and give nothing.
   std::optional<std::string> on_setpoint(const isa_v1_Setpoint& setpoint);
+  // ACCEPTED (handed to the RT side) or REJECTED_* with the reason; the end of an accepted
+  // motion (COMPLETED / ABORTED) comes later through take_motion_results().
+  MotionReply on_motion(const isa_v1_MotionCommand& command);
+  // Motion results that poll() collected from the RT side since the last call.
+  std::vector<MotionReply> take_motion_results();
 
   // ---- internal events, called on every pass of the service's command loop ----
   // The setpoint watchdog, STOPPING's completion, faults reported by the RT side.
@@ -56,12 +71,14 @@ class ActuatorSupervisor {
 
  private:
   void apply(const service::Transition& transition);
+  void collect_motion_updates();
   Verdict admit(std::uint64_t client_id, RequestTopic topic, std::uint64_t request_id);
 
   Actuator& actuator_;
   service::StateMachine machine_;
   CommandGate gate_;
   ActiveTuning tuning_;
+  motion::MotionBounds motion_bounds_;
   std::uint64_t tuning_serial_ = 0;
   std::uint64_t epoch_ = 0;
   service::State previous_state_ = service::State::kInit;
@@ -71,7 +88,13 @@ class ActuatorSupervisor {
   // Watchdog: armed by the first setpoint of an ACTIVE epoch.
   std::int64_t last_setpoint_ns_ = 0;
   bool watchdog_armed_ = false;
-  std::uint64_t setpoint_sequence_ = 0;
+  // Motions handed to the RT side and not yet ended: tag -> who asked.
+  struct PendingMotion {
+    std::uint64_t tag, client_id, request_id;
+  };
+  std::vector<PendingMotion> pending_motions_;
+  std::uint64_t motion_tag_ = 0;
+  std::vector<MotionReply> motion_results_;
   // The last ownership request handled, for OwnershipStatus.
   std::uint64_t last_ownership_client_ = 0;
   std::uint64_t last_ownership_request_ = 0;

@@ -92,15 +92,19 @@ struct Endpoints {
   idl::Topic<isa_v1_TuningResult> tuning_result_topic{participant};
   idl::Topic<isa_v1_OwnershipRequest> ownership_topic{participant};
   idl::Topic<isa_v1_OwnershipStatus> ownership_status_topic{participant};
+  idl::Topic<isa_v1_MotionCommand> motion_topic{participant};
+  idl::Topic<isa_v1_MotionResult> motion_result_topic{participant};
   idl::Writer<isa_v1_Telemetry> telemetry{participant, telemetry_topic};
   idl::Writer<isa_v1_Status> status{participant, status_topic};
   idl::Writer<isa_v1_StateCommandResult> state_result{participant, state_result_topic};
   idl::Writer<isa_v1_TuningResult> tuning_result{participant, tuning_result_topic};
   idl::Writer<isa_v1_OwnershipStatus> ownership_status{participant, ownership_status_topic};
+  idl::Writer<isa_v1_MotionResult> motion_result{participant, motion_result_topic};
   idl::Reader<isa_v1_StateCommand> state_commands{participant, state_command_topic, 16};
   idl::Reader<isa_v1_Setpoint> setpoints{participant, setpoint_topic, 64};
   idl::Reader<isa_v1_TuningRequest> tuning_requests{participant, tuning_topic, 16};
   idl::Reader<isa_v1_OwnershipRequest> ownership_requests{participant, ownership_topic, 16};
+  idl::Reader<isa_v1_MotionCommand> motion_commands{participant, motion_topic, 16};
   idl::GuardCondition guard{participant};
 };
 
@@ -251,6 +255,38 @@ struct Service::Impl {
           });
   }
 
+  void handle_motion_commands() {
+    drain(dds->motion_commands,
+          [&](const isa_v1_MotionCommand& command, const dds_sample_info_t& info) {
+            if (!info.valid_data) return;
+            MotionReply reply;
+            if (ActuatorSupervisor* s = find(command.actuator_id)) {
+              reply = s->on_motion(command);
+            } else {
+              reply.message.actuator_id = command.actuator_id;
+              reply.message.client_id = command.client_id;
+              reply.message.request_id = command.request_id;
+              reply.message.code = isa_v1_RESULT_REJECTED_UNKNOWN_ACTUATOR;
+              std::snprintf(reply.message.reason, sizeof reply.message.reason, "%s",
+                            unknown_actuator(command.actuator_id).c_str());
+            }
+            log_result("motion command", reply.message);
+            write_or_warn(dds->motion_result, reply.bind(), "motion result");
+          });
+  }
+
+  void publish_motion_results() {
+    for (ActuatorSupervisor& s : supervisors) {
+      for (MotionReply& reply : s.take_motion_results()) {
+        spdlog::info("motion request {} of client {} on actuator {}: {} ({}, {} sweep points)",
+                     reply.message.request_id, reply.message.client_id, reply.message.actuator_id,
+                     reply.message.code == isa_v1_RESULT_COMPLETED ? "completed" : "aborted",
+                     reply.message.reason, reply.sweep.size());
+        write_or_warn(dds->motion_result, reply.bind(), "motion result");
+      }
+    }
+  }
+
   void handle_ownership() {
     drain(dds->ownership_requests,
           [&](const isa_v1_OwnershipRequest& request, const dds_sample_info_t& info) {
@@ -318,6 +354,7 @@ struct Service::Impl {
 
   void poll_supervisors() {
     for (ActuatorSupervisor& s : supervisors) s.poll();
+    publish_motion_results();
     publish_changed_status();
   }
 
@@ -403,6 +440,7 @@ struct Service::Impl {
       handle_ownership();
       handle_state_commands();
       handle_tuning();
+      handle_motion_commands();
       handle_setpoints();
       poll_supervisors();
       if (monotonic_ns() >= next_status_ns) {
