@@ -19,9 +19,9 @@ when it stays within 1 um over the next 20 ms; a step goes from one rest stretch
 if their levels are at least --min-step-mm apart. It starts at the first sample whose demand
 leaves the old level by more than 1 um (a raw step: the sample it jumps; a shaped demand: its
 first move, so the shaping counts in the response) and its window runs to the end of the new
-level (the next move, or the recording's end). Rise: first crossings of 10 % and 90 % of the step, interpolated; settling: the last
-time the piston leaves +/-2 % of the step around the new level, from the step's start;
-overshoot: the peak beyond the new level, in % of the step.
+level (the next move, or the recording's end). Rise: first crossings of 10 % and 90 % of the
+step, interpolated; settling: the last time the piston leaves +/-2 % of the step around the
+new level, from the step's start; overshoot: the peak beyond the new level, in % of the step.
 """
 import argparse
 import os

@@ -213,14 +213,14 @@ TEST_F(RecordService, RecordsAStepOfTheRealServiceWithItsProvenance) {
   EXPECT_TRUE(WIFEXITED(*service_exit) && WEXITSTATUS(*service_exit) == 0);
 
   const std::string report = read_text(recorder_stdout);
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(
-      report, m,
-      std::regex(
-          R"(summary: actuator_id=1 name=rig samples=(\d+) lost=(\d+) gaps=(\d+) restarts=0 files=1)")))
+  std::smatch summary, file_line;
+  ASSERT_TRUE(std::regex_search(report, summary,
+                                std::regex(R"(summary: actuator_id=1 name=rig samples=(\d+) )"
+                                           R"(lost=(\d+) gaps=(\d+) restarts=0 files=1)")))
       << report;
-  ASSERT_TRUE(std::regex_search(report, m, std::regex(R"(file: actuator_id=1 path=(\S+))")));
-  const std::string csv = m[1];
+  ASSERT_TRUE(
+      std::regex_search(report, file_line, std::regex(R"(file: actuator_id=1 path=(\S+))")));
+  const std::string csv = file_line[1];
   const test::ParsedRecording file = test::parse_recording(csv);
   ASSERT_TRUE(file.problems.empty()) << file.problems.front();
   EXPECT_EQ(file.header.at("actuator_name"), "rig");
@@ -229,11 +229,10 @@ TEST_F(RecordService, RecordsAStepOfTheRealServiceWithItsProvenance) {
   EXPECT_TRUE(std::filesystem::equivalent(file.header.at("plant_parameter_file"), plant_file_));
   EXPECT_EQ(file.header.at("backend"), "simulated");
   EXPECT_NE(file.header.at("smc.lambda_rad_s"), "unknown");
-  std::regex_search(report, m, std::regex(R"(samples=(\d+) lost=(\d+) gaps=(\d+))"));
   const test::FileGaps gaps = test::count_file_gaps(file.sequence_numbers);
-  EXPECT_EQ(std::stoull(m[1]), file.rows.size());
-  EXPECT_EQ(std::stoull(m[2]), gaps.lost);
-  EXPECT_EQ(std::stoull(m[3]), gaps.gaps);
+  EXPECT_EQ(std::stoull(summary[1].str()), file.rows.size());
+  EXPECT_EQ(std::stoull(summary[2].str()), gaps.lost);
+  EXPECT_EQ(std::stoull(summary[3].str()), gaps.gaps);
   EXPECT_GT(file.rows.size(), 700u);  // at least the 0.7 s the step is held, at 1 kHz
 
   // The move is in the file: demand at the target, the piston near it (columns 18: demand,
