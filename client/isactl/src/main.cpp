@@ -37,12 +37,15 @@ int fail(int code, const std::string& step, const char* message) {
   return code;
 }
 
-// Runs the steps in order, stopping at the first that fails; library errors become exit codes.
+// Runs the steps in order, stopping at the first that fails, or after the one Ctrl-C ended
+// (a watch ends that way); library errors become exit codes.
 int run_steps(Context& context, const std::vector<Step>& steps) {
-  for (const Step& step : steps) {
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    const Step& step = steps[i];
     try {
       const int code = execute(context, step);
       if (code != kExitOk) return code;
+      if (context.interrupted.load() && i + 1 < steps.size()) return kExitInterrupted;
     } catch (const UsageError& e) {
       return fail(kExitUsage, step.name, e.what());
     } catch (const isa::client::UnknownActuatorError& e) {

@@ -43,7 +43,6 @@ struct Step {
   isa_v1_MotionCommand motion{};
   TuningChange tuning;
   double watch_duration_s = 0.0;  // 0: until Ctrl-C
-  bool needs_actuator() const { return kind != StepKind::kList && kind != StepKind::kWatch; }
 };
 
 }  // namespace isactl
