@@ -257,6 +257,27 @@ TEST_F(EndToEnd, IsactlMovePrintsStepMetrics) {
   EXPECT_EQ(m[4], "true");
 }
 
+TEST_F(EndToEnd, IsactlSweepPrintsItsFrequencyResponse) {
+  start_service();
+  const Completed r = isactl(
+      {"--actuator", id(), "--timeout-s", "20", "--json", "run", "claim", "enable", "activate",
+       "sweep --centre-mm 50 --amplitude-mm 0.5 --from-hz 5 --to-hz 40 --points 4"});
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  std::smatch m;
+  ASSERT_TRUE(
+      std::regex_search(r.out, m, std::regex("\"command\":\"sweep\".*\"sweep\":\\[(.*)\\]")))
+      << r.out;
+  const std::string points = m[1];
+  const std::regex point("\"frequency_hz\"");
+  const std::ptrdiff_t count = std::distance(
+      std::sregex_iterator(points.begin(), points.end(), point), std::sregex_iterator());
+  EXPECT_EQ(count, 4) << points;
+  // At 5 Hz the loop (bandwidth tens of Hz) follows: gain about 1, little lag.
+  ASSERT_TRUE(std::regex_search(points, m, std::regex("\"gain\":([-0-9.e]+)"))) << points;
+  EXPECT_NEAR(std::stod(m[1]), 1.0, 0.1) << points;
+  EXPECT_NE(r.out.find("\"bandwidth_hz\":"), std::string::npos) << r.out;
+}
+
 TEST_F(EndToEnd, SecondClientIsRejected) {
   start_service();
   isa::client::Client owner(domain_, "the-owner");
