@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "isa/client/client.hpp"
+#include "isa/client/setpoint_stream.hpp"
 #include "isa/client/telemetry_subscription.hpp"
 #include "isa/client/text.hpp"
 #include "loopback.hpp"
@@ -235,6 +236,40 @@ TEST_F(EndToEnd, LibraryClaimEnableActivateMoveReachesTarget) {
   double last_m = NAN;
   EXPECT_TRUE(settles_at(telemetry, target_m, 5s, last_m))
       << "piston at " << last_m << " m, target " << target_m << " m";
+}
+
+TEST_F(EndToEnd, SetpointStreamIsFollowed) {
+  start_service();
+  isa::client::Client client(domain_, "setpoints");
+  isa::client::TelemetrySubscription telemetry(client, {actuator_});
+  isa::client::SetpointStream setpoints(client, actuator_);
+  ASSERT_TRUE(client.wait_for_status(actuator_, 20s).has_value());
+  ASSERT_EQ(client.claim(actuator_, 10s).code, isa_v1_RESULT_ACCEPTED);
+  ASSERT_EQ(client.command(actuator_, isa_v1_STATE_COMMAND_ENABLE, 10s).code,
+            isa_v1_RESULT_ACCEPTED);
+  ASSERT_EQ(client.command(actuator_, isa_v1_STATE_COMMAND_ACTIVATE, 10s).code,
+            isa_v1_RESULT_ACCEPTED);
+  ASSERT_TRUE(setpoints.wait_for_service(10s));
+  const std::optional<isa_v1_Telemetry> start = latest_telemetry(telemetry);
+  ASSERT_TRUE(start.has_value());
+  const double target_m = start->piston_position_m - 0.003;
+  // A stream must keep coming (the service's setpoint watchdog): one every 10 ms while
+  // watching the telemetry.
+  int inside = 0;
+  double last_m = NAN;
+  const auto deadline = Clock::now() + 10s;
+  while (inside < 50 && Clock::now() < deadline) {
+    ASSERT_GE(setpoints.send(target_m), 0);
+    telemetry.wait(10ms);
+    for (auto batch = telemetry.take(); !batch.empty(); batch = telemetry.take()) {
+      for (const isa_v1_Telemetry& t : batch) {
+        last_m = t.piston_position_m;
+        inside = std::abs(last_m - target_m) < kPositionTolerance_m ? inside + 1 : 0;
+      }
+    }
+  }
+  EXPECT_GE(inside, 50) << "piston at " << last_m << " m, target " << target_m << " m";
+  EXPECT_GT(setpoints.last_sequence_number(), 0u);
 }
 
 TEST_F(EndToEnd, IsactlMovePrintsStepMetrics) {
