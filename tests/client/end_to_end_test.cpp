@@ -38,28 +38,36 @@ class EndToEnd : public ::testing::Test {
     domain_ = 131 + getpid() % 30;
     // An actuator id of this process too: parallel tests that land on one domain stay apart.
     actuator_ = 1000 + static_cast<std::uint32_t>(getpid()) % 100000;
+    write_config(base_ + ".yaml", actuator_);
+  }
+
+  // The sample configuration on our domain, hosting `actuator_id`, without real-time
+  // privileges.
+  void write_config(const std::string& path, std::uint32_t actuator_id) {
     std::string yaml = read_text(std::string(ISA_SOURCE_DIR) + "/service/config/isa-service.yaml");
     ASSERT_FALSE(yaml.empty());
     yaml = std::regex_replace(yaml, std::regex("domain_id: 0"),
                               "domain_id: " + std::to_string(domain_));
-    yaml = std::regex_replace(yaml, std::regex("- id: 1 "), "- id: " + id() + " ");
+    yaml = std::regex_replace(yaml, std::regex("- id: 1 "),
+                              "- id: " + std::to_string(actuator_id) + " ");
     yaml = std::regex_replace(yaml, std::regex("priority: 80"), "priority: 0");
     yaml = std::regex_replace(yaml, std::regex("lock_memory: true"), "lock_memory: false");
     yaml = std::regex_replace(
         yaml, std::regex("plant_parameters: default"),
         "plant_parameters: " + std::string(ISA_SOURCE_DIR) + "/plant/config/isa-plant.yaml");
-    std::ofstream(base_ + ".yaml") << yaml;
+    std::ofstream(path) << yaml;
   }
 
   void TearDown() override {
     for (pid_t pid : children_) kill_and_reap(pid);
-    for (const char* suffix : {".xml", ".yaml", ".service.out", ".service.err", ".out", ".err"})
+    for (const char* suffix : {".xml", ".yaml", ".yaml.out", ".yaml.err", "-2.yaml", "-2.yaml.out",
+                               "-2.yaml.err", ".out", ".err"})
       std::remove((base_ + suffix).c_str());
   }
 
-  void start_service() {
-    children_.push_back(spawn({ISA_SERVICE_EXE, "--config", base_ + ".yaml"},
-                              base_ + ".service.out", base_ + ".service.err"));
+  void start_service(const std::string& config_suffix = ".yaml") {
+    children_.push_back(spawn({ISA_SERVICE_EXE, "--config", base_ + config_suffix},
+                              base_ + config_suffix + ".out", base_ + config_suffix + ".err"));
   }
 
   pid_t start_isactl(std::vector<std::string> args) {
@@ -311,6 +319,24 @@ TEST_F(EndToEnd, IsactlSweepPrintsItsFrequencyResponse) {
   ASSERT_TRUE(std::regex_search(points, m, std::regex("\"gain\":([-0-9.e]+)"))) << points;
   EXPECT_NEAR(std::stod(m[1]), 1.0, 0.1) << points;
   EXPECT_NE(r.out.find("\"bandwidth_hz\":"), std::string::npos) << r.out;
+}
+
+TEST_F(EndToEnd, TwoServicesOnOneDomain) {
+  // Each hosts its own actuator; both answer every request, the other one with
+  // REJECTED_UNKNOWN_ACTUATOR, which the client must not take for the answer.
+  const std::uint32_t second = actuator_ + 1;
+  write_config(base_ + "-2.yaml", second);
+  start_service();
+  start_service("-2.yaml");
+  isa::client::Client client(domain_, "two-services");
+  const std::vector<isa::client::ActuatorInfo> seen = client.discover(20s, 1s);
+  ASSERT_GE(seen.size(), 2u);
+  for (const std::uint32_t id : {actuator_, second}) {
+    ASSERT_EQ(client.claim(id, 10s).code, isa_v1_RESULT_ACCEPTED) << id;
+    const isa::client::StateCommandResult r = client.command(id, isa_v1_STATE_COMMAND_ENABLE, 10s);
+    EXPECT_EQ(r.code, isa_v1_RESULT_ACCEPTED) << id << ": " << r.reason;
+    EXPECT_EQ(r.state_after, isa_v1_STATE_HOLD) << id;
+  }
 }
 
 TEST_F(EndToEnd, SecondClientIsRejected) {

@@ -40,14 +40,16 @@ class ClientRequests : public ::testing::Test {
 dds_domainid_t ClientRequests::domain_ = 0;
 
 TEST_F(ClientRequests, StateResultMatchedByClientAndRequestId) {
-  // Every command gets a result for another client and one with a later request id (both
-  // REJECTED: must be ignored) before its own.
+  // Every command gets a result for another client, one with a later request id, and one
+  // from a service that does not host the actuator (all REJECTED: must be ignored) before
+  // its own.
   FakeService service(
       domain_,
       [](const isa_v1_StateCommand& c) {
         return std::vector{
             state_result(c, kOtherClient, c.request_id, isa_v1_RESULT_REJECTED_STATE),
             state_result(c, c.client_id, c.request_id + 100, isa_v1_RESULT_REJECTED_BUSY),
+            state_result(c, c.client_id, c.request_id, isa_v1_RESULT_REJECTED_UNKNOWN_ACTUATOR),
             state_result(c, c.client_id, c.request_id, isa_v1_RESULT_ACCEPTED)};
       },
       nullptr, nullptr);
@@ -60,6 +62,21 @@ TEST_F(ClientRequests, StateResultMatchedByClientAndRequestId) {
     EXPECT_EQ(r.state_after, isa_v1_STATE_HOLD);
   }
   EXPECT_EQ(service.request_ids(), (std::vector<std::uint64_t>{1, 2, 3}));
+}
+
+TEST_F(ClientRequests, OnlyANotHostedAnswerIsReturnedAtTheDeadline) {
+  FakeService service(
+      domain_,
+      [](const isa_v1_StateCommand& c) {
+        return std::vector{
+            state_result(c, c.client_id, c.request_id, isa_v1_RESULT_REJECTED_UNKNOWN_ACTUATOR)};
+      },
+      nullptr, nullptr);
+  service.publish_status(kActuator);
+  isa::client::Client client(domain_);
+  const isa::client::StateCommandResult r =
+      client.command(kActuator, isa_v1_STATE_COMMAND_ENABLE, 300ms);
+  EXPECT_EQ(r.code, isa_v1_RESULT_REJECTED_UNKNOWN_ACTUATOR);
 }
 
 TEST_F(ClientRequests, UnknownActuatorIsNamed) {

@@ -159,12 +159,11 @@ StateCommandResult Client::command(std::uint32_t actuator_id, isa_v1_StateComman
   channel.connect(deadline);
   const isa_v1_StateCommand request{actuator_id, impl_->client_id, next_request_id(), command};
   channel.send(request);
-  const bool answered = channel.wait_until(request.request_id, deadline,
-                                           [](const auto& results) { return !results.empty(); });
-  if (!answered) throw no_answer("state command", request.request_id, timeout);
-  StateCommandResult result = channel.results(request.request_id).front();
+  const std::optional<StateCommandResult> result =
+      channel.first_answer(request.request_id, deadline);
   channel.forget(request.request_id);
-  return result;
+  if (!result) throw no_answer("state command", request.request_id, timeout);
+  return *result;
 }
 
 }  // namespace isa::client

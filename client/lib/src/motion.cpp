@@ -108,15 +108,22 @@ PendingMotion Client::start_motion(std::uint32_t actuator_id, const isa_v1_Motio
   request.client_id = impl_->client_id;
   request.request_id = next_request_id();
   channel.send(request);
-  const bool answered = channel.wait_until(request.request_id, deadline,
-                                           [](const auto& results) { return !results.empty(); });
-  if (!answered) throw no_answer("motion command", request.request_id, timeout);
+  const std::optional<MotionResult> first = channel.first_answer(request.request_id, deadline);
+  if (!first) {
+    channel.forget(request.request_id);
+    throw no_answer("motion command", request.request_id, timeout);
+  }
 
   PendingMotion pending;
   pending.actuator_id = actuator_id;
   pending.request_id = request.request_id;
   pending.kind = request.kind;
-  pending.first = channel.results(request.request_id).front();
+  pending.first = *first;
+  if (!pending.accepted()) {  // a rejection is also the end
+    pending.end = *first;
+    channel.forget(request.request_id);
+    return pending;
+  }
   poll_motion(pending);
   return pending;
 }

@@ -6,10 +6,16 @@
 // client_id is ours, and belongs to the request whose request_id it echoes. Keeping them per
 // request_id means one wait never swallows the answer another one needs (a MOTION_STOP's
 // ACCEPTED and the ABORTED of the sine it stops arrive together).
+//
+// Several services may share a domain, each hosting its own actuators, and every one of them
+// answers: those that do not host the actuator with REJECTED_UNKNOWN_ACTUATOR. Those answers
+// are kept aside: the caller waits for the hosting service's answer, and falls back on one of
+// them only when no other comes.
 #pragma once
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -66,8 +72,12 @@ class RequestChannel {
   void collect() {
     while (reader_.take() > 0) {
       reader_.for_each_valid([&](const Sample& sample, const dds_sample_info_t&) {
-        if (addressed_to(sample, client_id_))
+        if (!addressed_to(sample, client_id_)) return;
+        if (sample.code == isa_v1_RESULT_REJECTED_UNKNOWN_ACTUATOR) {
+          not_hosted_.emplace(sample.request_id, convert_(sample));
+        } else {
           received_[sample.request_id].push_back(convert_(sample));
+        }
       });
       if (reader_.count() < reader_.capacity()) break;
     }
@@ -89,7 +99,26 @@ class RequestChannel {
     }
   }
 
-  void forget(std::uint64_t request_id) { received_.erase(request_id); }
+  // The first answer to `request_id`, waiting until `deadline` for it; a not-hosted answer
+  // only if no other came by then; nullopt if none came at all.
+  std::optional<Outcome> first_answer(std::uint64_t request_id, Clock::time_point deadline) {
+    if (wait_until(request_id, deadline, [](const auto& results) { return !results.empty(); }))
+      return results(request_id).front();
+    return not_hosted(request_id);
+  }
+
+  // A REJECTED_UNKNOWN_ACTUATOR answer to `request_id`, if one came (from a service that does
+  // not host the actuator).
+  std::optional<Outcome> not_hosted(std::uint64_t request_id) const {
+    const auto it = not_hosted_.find(request_id);
+    if (it == not_hosted_.end()) return std::nullopt;
+    return it->second;
+  }
+
+  void forget(std::uint64_t request_id) {
+    received_.erase(request_id);
+    not_hosted_.erase(request_id);
+  }
 
  private:
   idl::Topic<Request> request_topic_;
@@ -101,6 +130,7 @@ class RequestChannel {
   Convert convert_;
   bool connected_ = false;
   std::map<std::uint64_t, std::vector<Outcome>> received_;
+  std::map<std::uint64_t, Outcome> not_hosted_;
 };
 
 }  // namespace isa::client

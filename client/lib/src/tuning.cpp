@@ -35,12 +35,10 @@ TuningResult Client::tune(std::uint32_t actuator_id, const isa_v1_TuningRequest&
   request.client_id = impl_->client_id;
   request.request_id = next_request_id();
   channel.send(request);
-  const bool answered = channel.wait_until(request.request_id, deadline,
-                                           [](const auto& results) { return !results.empty(); });
-  if (!answered) throw no_answer("tuning request", request.request_id, timeout);
-  TuningResult result = channel.results(request.request_id).front();
+  const std::optional<TuningResult> result = channel.first_answer(request.request_id, deadline);
   channel.forget(request.request_id);
-  return result;
+  if (!result) throw no_answer("tuning request", request.request_id, timeout);
+  return *result;
 }
 
 }  // namespace isa::client
