@@ -35,12 +35,6 @@
 
 namespace isa::client {
 
-struct ClientOptions {
-  dds_domainid_t domain = 0;    // the service's dds.domain_id; the network from CYCLONEDDS_URI
-  std::string name;             // for people (OwnershipStatus.owner_name); empty: default name
-  std::uint64_t client_id = 0;  // 0: random (the normal case)
-};
-
 // What the domain says about one actuator.
 struct ActuatorInfo {
   isa_v1_Status status{};
