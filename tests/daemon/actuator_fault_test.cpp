@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "actuator.hpp"
+#include "allocation_counter.hpp"
 #include "isa/service/service_config.hpp"
 
 namespace isa::daemon {
@@ -106,6 +107,70 @@ TEST_P(ActuatorFault, SupplyLossLatchesTheSafeStateAtOnceAndResetStartsAfresh) {
   const TelemetrySample holding = run(0.1);
   EXPECT_EQ(holding.active_faults, 0u);
   EXPECT_NEAR(holding.demand.position_m, holding.estimate.position_m, 1e-3);
+}
+
+// The whole RT cycle (plant, estimator, demand pipeline, controllers, fault monitor, the
+// mailboxes) allocates nothing: HOLD, ACTIVE with timed setpoints, a sweep and a stop, a
+// supply fault latched in the safe state, and the telemetry sample every 10th cycle.
+TEST_P(ActuatorFault, TheRtCycleAllocatesNothing) {
+  mode(service::State::kDisabled);
+  run(0.01);
+  const control::testing::AllocationCounter counter;
+  mode(service::State::kHold);
+  run(0.05);
+  mode(service::State::kActive);
+  for (int i = 0; i < 100; ++i) {
+    SetpointCommand setpoint;
+    setpoint.setpoint.time_ns = static_cast<std::int64_t>(cycle_) * 100'000;
+    setpoint.setpoint.position_m = 0.050 + 1e-5 * i;
+    setpoint.arrival_ns = setpoint.setpoint.time_ns;
+    setpoint.epoch = epoch_;
+    actuator_.setpoint_in.write(setpoint);
+    run(0.001);
+  }
+  motion::MotionSpec sweep;
+  sweep.kind = motion::MotionKind::kSweep;
+  sweep.centre_position_m = 0.05;
+  sweep.amplitude_m = 0.5e-3;
+  sweep.start_frequency_Hz = 20.0;
+  sweep.stop_frequency_Hz = 40.0;
+  sweep.frequency_count = 2;
+  sweep.settle_cycles = 1;
+  sweep.measure_cycles = 1;
+  ASSERT_TRUE(actuator_.motion_in.try_push(MotionRequest{sweep, 1, epoch_}));
+  run(0.4);
+  motion::MotionSpec stop;
+  ASSERT_TRUE(actuator_.motion_in.try_push(MotionRequest{stop, 2, epoch_}));
+  run(0.05);
+  actuator_.simulated_plant().set_supply_pressure(20e5);
+  run(0.05);
+  EXPECT_EQ(counter.allocations(), 0);
+  MotionUpdate update;
+  int updates = 0;
+  while (actuator_.motion_out.try_pop(update)) ++updates;
+  EXPECT_GE(updates, 3);  // the sweep's phases and the stop's: the motions did run
+  EXPECT_NE(fault_cycle_, 0u);
+}
+
+// Raw setpoints (use_generator off, time_ns 0) stream a step: the demand takes it, the piston
+// follows.
+TEST_P(ActuatorFault, RawSetpointStreamIsFollowed) {
+  mode(service::State::kDisabled);
+  run(0.01);
+  mode(service::State::kHold);
+  run(0.05);
+  mode(service::State::kActive);
+  TelemetrySample last;
+  for (int i = 0; i < 200; ++i) {
+    SetpointCommand setpoint;
+    setpoint.setpoint.position_m = 0.052;
+    setpoint.arrival_ns = static_cast<std::int64_t>(cycle_) * 100'000;
+    setpoint.epoch = epoch_;
+    actuator_.setpoint_in.write(setpoint);
+    last = run(0.001);
+  }
+  EXPECT_NEAR(last.demand.position_m, 0.052, 1e-9);
+  EXPECT_NEAR(last.estimate.position_m, 0.052, 1e-4);
 }
 
 INSTANTIATE_TEST_SUITE_P(SafeStates, ActuatorFault,

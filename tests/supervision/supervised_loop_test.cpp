@@ -145,16 +145,20 @@ TEST(SupervisedLoop, NonFiniteReadingsTripTheirSensorAtOnce) {
               0.0, kCycle_s);
 }
 
-TEST(SupervisedLoop, StuckLoadCellTripsAfterTheStuckTime) {
+// A frozen chamber pressure with the valve busy (the sine) trips after the stuck time; a
+// frozen load cell is not judged (channel_check.hpp: m a is legitimately constant for long).
+TEST(SupervisedLoop, StuckChamberPressureTripsAfterTheStuckTime) {
   double frozen = NAN;
   Injection stuck{[&](plant::SensorFrame& f, double) {
-                    if (std::isnan(frozen)) frozen = f.force_N;
-                    f.force_N = frozen;
+                    if (std::isnan(frozen)) frozen = f.chamber_pressure_1_Pa;
+                    f.chamber_pressure_1_Pa = frozen;
                   },
                   {}};
-  const double t = time_to_fault(stuck, bit(Fault::kForceSensor));
-  EXPECT_GE(t, 0.05 - kCycle_s);  // sensor_stuck_time_s
-  EXPECT_LE(t, 0.06);             // and the valve was busy all along
+  const double t = time_to_fault(stuck, bit(Fault::kPressureSensor));
+  // sensor_stuck_time_s, counted from when the command had swung by 10% of the spool range
+  // (60 um): on the 5 Hz, 2 mm sine that takes ~40 ms after the freeze.
+  EXPECT_GE(t, 0.05 - kCycle_s);
+  EXPECT_LE(t, 0.10);
 }
 
 TEST(SupervisedLoop, SupplyDropTripsAfterItsTime) {

@@ -66,6 +66,7 @@ void Actuator::enter(const ModeCommand& mode, const control::StateEstimate& esti
     // RESET succeeded (the DDS side checked no cause is present): start afresh.
     fault_latched_ = false;
     latched_faults_ = 0;
+    fault_reason_[0] = '\0';
     monitor_.reset();
   }
   mode_ = mode;
@@ -133,6 +134,10 @@ void Actuator::latch_fault(service::FaultSet faults, const control::StateEstimat
   latched_faults_ |= faults;
   if (fault_latched_) return;
   fault_latched_ = true;
+  const std::string_view reason = monitor_.first_fault_reason();
+  const std::size_t n = std::min(reason.size(), fault_reason_.size() - 1);
+  std::copy_n(reason.begin(), n, fault_reason_.begin());
+  fault_reason_[n] = '\0';
   pipeline_.abort_motion("fault");
   // "hold" closes the loop on where the piston is (not on the demand: a following error
   // would carry on), and only if the loop was closed when the fault came.
@@ -217,7 +222,8 @@ void Actuator::step(const rt::CycleInfo& info, service::FaultSet loop_faults,
     telemetry->limit_flags = limit_flags;
     telemetry->active_faults = faults;
     const bool at_rest = !fault_latched_ && pipeline_.output().at_rest;
-    feedback_out.write(RtFeedback{mode_.epoch, at_rest, estimate.position_m, faults});
+    feedback_out.write(RtFeedback{mode_.epoch, at_rest, estimate.position_m, faults,
+                                  latched_faults_, fault_reason_});
   }
 }
 

@@ -70,10 +70,12 @@ struct SweepResult {
 
 // RT -> non-RT, at the telemetry rate.
 struct RtFeedback {
-  std::uint64_t epoch = 0;              // the mode epoch the RT side runs
-  bool at_rest = false;                 // STOPPING: the demand has come to rest at its stop target
-  double position_m = 0.0;              // estimated piston position
-  service::FaultSet active_faults = 0;  // fault causes the RT monitor sees now
+  std::uint64_t epoch = 0;               // the mode epoch the RT side runs
+  bool at_rest = false;                  // STOPPING: the demand has come to rest at its stop target
+  double position_m = 0.0;               // estimated piston position
+  service::FaultSet active_faults = 0;   // fault causes the RT monitor sees now
+  service::FaultSet latched_faults = 0;  // every fault the RT side latched since the reset
+  std::array<char, 96> fault_reason{};   // the first latched fault, for people
 };
 
 // Non-RT -> RT: a validated tuning to apply at the next cycle boundary.
@@ -158,6 +160,7 @@ class Actuator {
   bool fault_latched_ = false;
   bool hold_in_fault_ = false;  // the loop was closed when the fault came
   service::FaultSet latched_faults_ = 0;
+  std::array<char, 96> fault_reason_{};
   std::uint64_t telemetry_sequence_ = 0;
 };
 

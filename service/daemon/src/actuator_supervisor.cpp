@@ -293,18 +293,24 @@ std::vector<MotionReply> ActuatorSupervisor::take_motion_results() {
 void ActuatorSupervisor::poll() {
   collect_motion_updates();
   const RtFeedback& fb = actuator_.feedback_out.read();
-  const service::FaultSet known = machine_.active_faults();
-  const service::FaultSet appeared = fb.active_faults & ~known;
-  const service::FaultSet gone = known & ~fb.active_faults;
+  // A fault the RT side latched may be gone again by the time this runs (the feedback is a
+  // 1 kHz latest value): its latched set tells, once it runs the current epoch (right after a
+  // RESET its latched set is still the old one).
+  const service::FaultSet detected =
+      fb.active_faults | (fb.epoch == epoch_ ? fb.latched_faults : 0);
+  const service::FaultSet appeared = detected & ~machine_.latched_faults();
   if (appeared != 0) {
     for (int b = 0; b < service::kFaultCount; ++b) {
       const auto fault = static_cast<service::Fault>(1u << b);
       if ((appeared & service::bit(fault)) != 0)
         spdlog::error("actuator {}: fault {}", id(), service::fault_name(fault));
     }
+    fault_detail_ = fb.epoch == epoch_ ? fb.fault_reason.data() : "";
+    if (!fault_detail_.empty()) spdlog::error("actuator {}: {}", id(), fault_detail_);
     apply(machine_.handle(service::Event::kFaultDetected, appeared));
     status_changed_ = true;
   }
+  const service::FaultSet gone = machine_.active_faults() & ~fb.active_faults;
   if (gone != 0) {
     machine_.handle(service::Event::kFaultCleared, gone);
     status_changed_ = true;
@@ -328,7 +334,10 @@ void ActuatorSupervisor::fill_status(isa_v1_Status& st) const {
   st.state = to_idl(machine_.state());
   st.previous_state = to_idl(previous_state_);
   st.transition_time_ns = transition_time_ns_;
-  copy_text(st.transition_reason, service::to_string(transition_reason_));
+  std::string reason(service::to_string(transition_reason_));
+  if (transition_reason_ == service::Reason::kFaultDetected && !fault_detail_.empty())
+    reason += " (" + fault_detail_ + ")";
+  copy_text(st.transition_reason, reason);
   st.active_faults = machine_.active_faults();
   st.latched_faults = machine_.latched_faults();
   st.owner_client_id = gate_.owner();

@@ -84,6 +84,7 @@ class ActuatorSupervisor {
   service::State previous_state_ = service::State::kInit;
   std::int64_t transition_time_ns_ = 0;
   service::Reason transition_reason_ = service::Reason::kNotApplicable;
+  std::string fault_detail_;  // the RT side's text of the first fault, for Status
   bool status_changed_ = true;
   // Watchdog: armed by the first setpoint of an ACTIVE epoch.
   std::int64_t last_setpoint_ns_ = 0;

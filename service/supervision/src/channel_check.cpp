@@ -49,8 +49,9 @@ ChannelProblem ChannelCheck::step(double reading, bool saturated, double spool_c
     command_min_m_ = std::min(command_min_m_, spool_command_m);
     command_max_m_ = std::max(command_max_m_, spool_command_m);
   }
+  // The stuck time runs from the moment the valve did what must change the reading.
   const bool stuck = settings_.stuck_time_s > 0.0 && settings_.stuck_rule != StuckRule::kNever &&
-                     unchanged_.update(true, dt_s, settings_.stuck_time_s) && excited();
+                     unchanged_.update(excited(), dt_s, settings_.stuck_time_s);
   if (implausible) return ChannelProblem::kImplausible;
   return stuck ? ChannelProblem::kStuck : ChannelProblem::kNone;
 }

@@ -55,7 +55,7 @@ std::array<ChannelCheck, kChannelCount> make_checks(const service::Supervision& 
   return {ChannelCheck(
               channel(0.0, stroke_m, position_widening_m, StuckRule::kValveHeldOpen, l, range_m)),
           ChannelCheck(analogue(s.spool, s.ideal, StuckRule::kValveMoved, l, range_m)),
-          ChannelCheck(analogue(s.force, s.ideal, StuckRule::kValveMoved, l, range_m)),
+          ChannelCheck(analogue(s.force, s.ideal, StuckRule::kNever, l, range_m)),
           ChannelCheck(analogue(s.pressure, s.ideal, StuckRule::kNever, l, range_m)),
           ChannelCheck(analogue(s.pressure, s.ideal, StuckRule::kNever, l, range_m)),
           ChannelCheck(analogue(s.pressure, s.ideal, StuckRule::kValveMoved, l, range_m)),

@@ -44,7 +44,7 @@ using LimitFlags = std::uint32_t;
 enum class LimitFlag : std::uint32_t {
   kSpoolSaturated = 1u << 0,  // the demanded gain needs more than the full spool
   kSoftStroke = 1u << 1,      // demand clamped to the soft stroke limits
-  kSetpointStale = 1u << 2,   // setpoint stream late: extrapolating the last setpoint
+  kSetpointStale = 1u << 2,   // setpoint stream late: holding the last setpoint
 };
 
 constexpr LimitFlags bit(LimitFlag flag) {

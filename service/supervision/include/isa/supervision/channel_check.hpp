@@ -6,11 +6,17 @@
 // values whenever its quantity is steady (the shipped plant/config/isa-plant.yaml has
 // noise_enabled: false, and even with the Table 4 noise on the encoder has none: a well held
 // piston reads the same count for ever). A reading is therefore judged stuck only if, over
-// the whole time it has not changed, the spool command did what must change it:
-//  - StuckRule::kValveMoved (spool, force, chamber pressures): the command moved over a span
-//    of at least the excitation. A spool follows its command within milliseconds; moving
-//    the spool of a pressurised actuator changes the flows, hence the chamber pressures and
-//    the piston's acceleration (the load cell).
+// the time it has not changed, the spool command did what must change it, and the stuck time
+// counts from the moment it had (a sensor needs time to respond: a reading steady for a
+// while before a step of the command is not stuck when the step comes):
+//  - StuckRule::kValveMoved (spool, chamber pressures): the command moved over a span of at
+//    least the excitation. A spool follows its command within milliseconds; moving the spool
+//    of a pressurised actuator changes the flows, hence the chamber pressures.
+//  - The load cell has no stuck check (StuckRule::kNever): it reads the net force on the
+//    load, m a, which stays constant whenever the load does not accelerate, whatever the valve
+//    does (presliding friction holding the piston against a swinging spool, a move at constant
+//    velocity); noise-free, its reading is then bit-identical for as long as that lasts
+//    (seen: 56 ms over a 600 um spool swing at the start of a raw 2 mm step).
 //  - StuckRule::kValveHeldOpen (position): the command stayed open by at least the excitation
 //    on one side. An open valve moves a piston that is not against a stop (where the encoder
 //    reads its range end and is flagged saturated); a loop holding still keeps its spool
