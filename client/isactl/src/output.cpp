@@ -83,9 +83,12 @@ std::string list_text(const std::vector<ActuatorInfo>& actuators) {
   std::string out = format("%-6s %-16s %-10s %-24s %s\n", "id", "name", "state", "owner", "faults");
   for (const ActuatorInfo& info : actuators) {
     const isa_v1_Status& s = info.status;
+    // A latched fault whose cause has gone still keeps the actuator in FAULT: show it.
+    std::string faults = isa::client::fault_text(s.active_faults);
+    if (s.latched_faults != s.active_faults)
+      faults += " (latched " + isa::client::fault_text(s.latched_faults) + ")";
     out += format("%-6u %-16s %-10s %-24s %s\n", s.actuator_id, text_of(s.actuator_name).c_str(),
-                  to_text(s.state).c_str(), owner_of(info).c_str(),
-                  isa::client::fault_text(s.active_faults).c_str());
+                  to_text(s.state).c_str(), owner_of(info).c_str(), faults.c_str());
   }
   return out;
 }
