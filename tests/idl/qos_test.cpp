@@ -93,9 +93,13 @@ std::string deadline_text(std::int64_t deadline_ns) {
   return std::to_string(deadline_ns / 1'000'000) + " ms";
 }
 
-TEST(IdlQos, ReadmeTableMatchesCode) {
-  std::ifstream readme(ISA_SOURCE_DIR "/idl/README.md");
-  ASSERT_TRUE(readme) << "cannot open idl/README.md";
+// Both READMEs show the table (the project's and idl/'s); both must say what the code does.
+class ReadmeQosTable : public ::testing::TestWithParam<const char*> {};
+
+TEST_P(ReadmeQosTable, MatchesCode) {
+  const std::string path = std::string(ISA_SOURCE_DIR) + "/" + GetParam();
+  std::ifstream readme(path);
+  ASSERT_TRUE(readme) << "cannot open " << path;
   std::map<std::string, std::vector<std::string>> rows;
   std::string line;
   while (std::getline(readme, line)) {
@@ -119,6 +123,8 @@ TEST(IdlQos, ReadmeTableMatchesCode) {
     EXPECT_EQ(c[7], std::to_string(profile.max_instances));
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(IdlQos, ReadmeQosTable, ::testing::Values("README.md", "idl/README.md"));
 
 }  // namespace
 }  // namespace isa::idl
