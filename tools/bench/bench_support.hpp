@@ -92,5 +92,6 @@ const ControlTrace& control_trace();
 // Benchmark groups, each preparing its data and registering its benchmarks (main.cpp).
 void register_plant_benchmarks();
 void register_control_benchmarks();
+void register_actuator_benchmarks();
 
 }  // namespace isa::bench

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   try {
     isa::bench::register_plant_benchmarks();
     isa::bench::register_control_benchmarks();
+    isa::bench::register_actuator_benchmarks();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "isa-bench: %s\n", e.what());
     return 1;
