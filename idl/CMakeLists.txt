@@ -25,3 +25,6 @@ install(TARGETS isa_idl EXPORT isa_serviceTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/isa.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+
+# The single-host loopback Cyclone configuration (quick start, tests; see idl/README.md).
+install(FILES config/cyclonedds-loopback.xml DESTINATION ${CMAKE_INSTALL_DATADIR}/isa-service)

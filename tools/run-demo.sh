@@ -18,16 +18,7 @@ mkdir -p "$out"
 rm -f "$out"/*.csv "$out"/*.png
 domain=42
 # Loopback only (shared/notes/cyclonedds-0.10.md: lo has no multicast here).
-cat >"$out/cyclonedds-loopback.xml" <<'EOF'
-<CycloneDDS xmlns="https://cdds.io/config"><Domain id="any">
-  <General><Interfaces><NetworkInterface name="lo"/></Interfaces>
-           <AllowMulticast>false</AllowMulticast></General>
-  <Discovery><ParticipantIndex>auto</ParticipantIndex>
-             <MaxAutoParticipantIndex>20</MaxAutoParticipantIndex>
-             <Peers><Peer address="127.0.0.1"/></Peers></Discovery>
-</Domain></CycloneDDS>
-EOF
-export CYCLONEDDS_URI="file://$out/cyclonedds-loopback.xml"
+export CYCLONEDDS_URI="file://$root/idl/config/cyclonedds-loopback.xml"
 sed -e "s|domain_id: 0|domain_id: $domain|" \
     -e "s|plant_parameters: default|plant_parameters: $root/plant/config/isa-plant.yaml|" \
     "$root/service/config/isa-service.yaml" >"$out/isa-service.yaml"

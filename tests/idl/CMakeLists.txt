@@ -3,6 +3,7 @@
 add_library(isa_idl_test_support STATIC loopback.cpp)
 target_include_directories(isa_idl_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(isa_idl_test_support PUBLIC isa::idl)
+target_compile_definitions(isa_idl_test_support PRIVATE ISA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 add_executable(isa_idl_tests
   dds_test.cpp

@@ -11,15 +11,12 @@
 namespace isa::idl::test {
 
 void write_loopback_config(const std::string& path) {
+  // The one loopback configuration of the project (idl/config), copied so a test may remove
+  // its own file.
+  std::ifstream source(ISA_SOURCE_DIR "/idl/config/cyclonedds-loopback.xml");
+  if (!source) throw std::runtime_error("cannot read idl/config/cyclonedds-loopback.xml");
   std::ofstream file(path);
-  file << R"(<CycloneDDS xmlns="https://cdds.io/config"><Domain id="any">
-  <General><Interfaces><NetworkInterface name="lo"/></Interfaces>
-           <AllowMulticast>false</AllowMulticast></General>
-  <Discovery><ParticipantIndex>auto</ParticipantIndex>
-             <MaxAutoParticipantIndex>20</MaxAutoParticipantIndex>
-             <Peers><Peer address="127.0.0.1"/></Peers></Discovery>
-</Domain></CycloneDDS>
-)";
+  file << source.rdbuf();
   if (!file) throw std::runtime_error("cannot write " + path);
 }
 
