@@ -31,8 +31,9 @@ struct Word {
 
 constexpr std::array<Word<BackendKind>, 2> kBackendWords{
     {{"simulated", BackendKind::kSimulated}, {"hardware", BackendKind::kHardware}}};
-constexpr std::array<Word<SafeState>, 3> kSafeStateWords{
-    {{"hold", SafeState::kHold}, {"valve_null", SafeState::kNull}, {"retract", SafeState::kRetract}}};
+constexpr std::array<Word<SafeState>, 3> kSafeStateWords{{{"hold", SafeState::kHold},
+                                                          {"valve_null", SafeState::kNull},
+                                                          {"retract", SafeState::kRetract}}};
 constexpr std::array<Word<LatePolicy>, 2> kLatePolicyWords{
     {{"catch_up", LatePolicy::kCatchUp}, {"skip", LatePolicy::kSkip}}};
 constexpr std::array<Word<control::ControllerKind>, 2> kControllerWords{
