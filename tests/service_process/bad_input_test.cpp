@@ -101,6 +101,17 @@ TEST_F(BadInput, EachClassIsRejectedWithItsReasonAndNothingMoves) {
   stranger.send_setpoint(hold_m + 0.01);
   for (int i = 0; i < 20'000; ++i) stranger.send_setpoint(hold_m + 0.01);
   EXPECT_LT(largest_motion_m(owner, hold_m), 20e-6);
+  // The stream has no result topic: Status counts the refusals and gives the last reason.
+  // (Best-effort keep-last 32: most of a flood is overwritten in the service's reader before
+  // it is taken, by design, so only some of the 20 004 are counted.)
+  const auto counted = owner.wait_status(5s, [](const isa_v1_Status& s) {
+    return s.rejected_setpoints > 0 && s.last_rejected_setpoint_client_id == kStrangerId;
+  });
+  ASSERT_TRUE(counted) << "Status never counted the rejected setpoints";
+  std::printf("setpoints rejected and counted in Status: %llu of 20004 sent\n",
+              static_cast<unsigned long long>(counted->rejected_setpoints));
+  EXPECT_TRUE(contains(counted->last_setpoint_rejection, "not the owner"))
+      << counted->last_setpoint_rejection;
   // Still answering, still ACTIVE, still the owner's.
   r = owner.command(isa_v1_STATE_COMMAND_ACTIVATE);
   ASSERT_TRUE(r) << "no answer after the flood";

@@ -59,8 +59,9 @@ std::int64_t monotonic_ns() {
 
 // ---- TestClient -----------------------------------------------------------------------------
 
-TestClient::TestClient(dds_domainid_t domain, std::uint64_t client_id, std::string name)
-    : client_id_(client_id), name_(std::move(name)), participant_(domain) {}
+TestClient::TestClient(dds_domainid_t domain, std::uint64_t client_id, std::string name,
+                       std::uint32_t actuator)
+    : client_id_(client_id), name_(std::move(name)), actuator_(actuator), participant_(domain) {}
 
 bool TestClient::connect(std::chrono::milliseconds timeout) {
   const dds_duration_t t = std::chrono::duration_cast<std::chrono::nanoseconds>(timeout).count();
@@ -71,8 +72,9 @@ bool TestClient::connect(std::chrono::milliseconds timeout) {
          motion_writer_.wait_for_readers(1, t) && motion_result_reader_.wait_for_writers(1, t);
 }
 
-std::optional<isa_v1_OwnershipStatus> TestClient::ownership(isa_v1_OwnershipAction action,
-                                                            std::uint32_t actuator) {
+std::optional<isa_v1_OwnershipStatus> TestClient::ownership(
+    isa_v1_OwnershipAction action, std::optional<std::uint32_t> actuator_id) {
+  const std::uint32_t actuator = actuator_id.value_or(actuator_);
   isa_v1_OwnershipRequest request{};
   request.actuator_id = actuator;
   request.client_id = client_id_;
@@ -92,8 +94,9 @@ std::optional<isa_v1_OwnershipStatus> TestClient::ownership(isa_v1_OwnershipActi
 }
 
 std::optional<isa_v1_StateCommandResult> TestClient::command(
-    isa_v1_StateCommandKind kind, std::uint32_t actuator, std::optional<std::uint64_t> request_id,
-    std::chrono::milliseconds timeout) {
+    isa_v1_StateCommandKind kind, std::optional<std::uint32_t> actuator_id,
+    std::optional<std::uint64_t> request_id, std::chrono::milliseconds timeout) {
+  const std::uint32_t actuator = actuator_id.value_or(actuator_);
   const isa_v1_StateCommand cmd{actuator, client_id_, request_id.value_or(next_request_id()), kind};
   if (command_writer_.write(cmd) < 0) return std::nullopt;
   std::optional<isa_v1_StateCommandResult> result;
@@ -141,7 +144,7 @@ void TestClient::take_motion_results(std::chrono::milliseconds timeout, std::uin
 
 std::optional<MotionOutcome> TestClient::motion(isa_v1_MotionCommand command, bool until_end,
                                                 std::chrono::milliseconds timeout) {
-  command.actuator_id = command.actuator_id == 0 ? kActuatorId : command.actuator_id;
+  command.actuator_id = command.actuator_id == 0 ? actuator_ : command.actuator_id;
   command.client_id = client_id_;
   command.request_id = next_request_id();
   if (motion_writer_.write(command) < 0) return std::nullopt;
@@ -169,7 +172,8 @@ bool TestClient::claim_and_activate() {
          activated->state_after == isa_v1_STATE_ACTIVE;
 }
 
-void TestClient::send_setpoint(double position_m, std::uint32_t actuator) {
+void TestClient::send_setpoint(double position_m, std::optional<std::uint32_t> actuator_id) {
+  const std::uint32_t actuator = actuator_id.value_or(actuator_);
   isa_v1_Setpoint sp{};
   sp.actuator_id = actuator;
   sp.client_id = client_id_;
@@ -183,7 +187,7 @@ std::optional<isa_v1_Status> TestClient::wait_status(
     std::chrono::milliseconds timeout, const std::function<bool(const isa_v1_Status&)>& pred) {
   std::optional<isa_v1_Status> found;
   wait_for(status_reader_, participant_, timeout, [&](const isa_v1_Status& s) {
-    if (s.actuator_id != kActuatorId || !pred(s)) return false;
+    if (s.actuator_id != actuator_ || !pred(s)) return false;
     found = s;
     return true;
   });
@@ -193,7 +197,7 @@ std::optional<isa_v1_Status> TestClient::wait_status(
 std::optional<isa_v1_Telemetry> TestClient::next_telemetry(std::chrono::milliseconds timeout) {
   std::optional<isa_v1_Telemetry> found;
   wait_for(telemetry_reader_, participant_, timeout, [&](const isa_v1_Telemetry& t) {
-    if (t.actuator_id != kActuatorId) return false;
+    if (t.actuator_id != actuator_) return false;
     found = t;
     return true;
   });
@@ -249,6 +253,16 @@ void ServiceProcess::edit_config(const std::string& pattern, const std::string& 
   const std::string edited = std::regex_replace(yaml, std::regex(pattern), replacement);
   ASSERT_NE(edited, yaml) << "pattern not found: " << pattern;
   std::ofstream(config_path_) << edited;
+}
+
+void ServiceProcess::add_actuator(std::uint32_t id, const std::string& name) {
+  const std::string yaml = read_text_file(config_path_);
+  const auto list = yaml.find("actuators:\n");
+  ASSERT_NE(list, std::string::npos);
+  std::string entry = yaml.substr(list + std::string("actuators:\n").size());
+  entry = std::regex_replace(entry, std::regex("- id: 1 "), "- id: " + std::to_string(id) + " ");
+  entry = std::regex_replace(entry, std::regex("name: rig "), "name: " + name + " ");
+  std::ofstream(config_path_) << yaml << entry;
 }
 
 void ServiceProcess::start_service() {

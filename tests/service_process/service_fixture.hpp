@@ -65,16 +65,18 @@ struct MotionOutcome {
 
 class TestClient {
  public:
-  TestClient(dds_domainid_t domain, std::uint64_t client_id, std::string name);
+  // `actuator`: the one its requests and waits are about unless a call names another.
+  TestClient(dds_domainid_t domain, std::uint64_t client_id, std::string name,
+             std::uint32_t actuator = kActuatorId);
 
   // Waits until the service's endpoints have matched ours; false on timeout.
   bool connect(std::chrono::milliseconds timeout);
   // Claim / release; the OwnershipStatus that answered this request (nullopt: no answer).
   std::optional<isa_v1_OwnershipStatus> ownership(isa_v1_OwnershipAction action,
-                                                  std::uint32_t actuator = kActuatorId);
+                                                  std::optional<std::uint32_t> actuator = {});
   // A state command and its result (nullopt: no result within the timeout).
   std::optional<isa_v1_StateCommandResult> command(isa_v1_StateCommandKind kind,
-                                                   std::uint32_t actuator = kActuatorId,
+                                                   std::optional<std::uint32_t> actuator = {},
                                                    std::optional<std::uint64_t> request_id = {},
                                                    std::chrono::milliseconds timeout = 10s);
   std::optional<isa_v1_TuningResult> tune(isa_v1_TuningRequest request,
@@ -88,7 +90,7 @@ class TestClient {
                                           std::chrono::milliseconds timeout);
   // Claim, enable, activate: true when ACTIVE.
   bool claim_and_activate();
-  void send_setpoint(double position_m, std::uint32_t actuator = kActuatorId);
+  void send_setpoint(double position_m, std::optional<std::uint32_t> actuator = {});
   // The next Status of the actuator that satisfies pred.
   std::optional<isa_v1_Status> wait_status(std::chrono::milliseconds timeout,
                                            const std::function<bool(const isa_v1_Status&)>& pred);
@@ -106,6 +108,7 @@ class TestClient {
  private:
   std::uint64_t client_id_;
   std::string name_;
+  std::uint32_t actuator_;
   std::uint64_t request_id_ = 0;
   std::uint64_t setpoint_sequence_ = 0;
   // Every MotionResult of ours taken so far, by request id (a wait for one takes others).
@@ -145,6 +148,8 @@ class ServiceProcess : public ::testing::Test {
 
   // Edits the generated configuration (before start_service()).
   void edit_config(const std::string& pattern, const std::string& replacement);
+  // Appends a copy of the configuration's actuator with another id and name.
+  void add_actuator(std::uint32_t id, const std::string& name);
   void start_service();
   // SIGTERM and the exit status (nullopt: it did not exit in time).
   std::optional<int> stop_service();

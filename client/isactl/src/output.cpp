@@ -111,6 +111,12 @@ std::string status_text(const ActuatorInfo& info) {
                 isa::client::fault_text(s.active_faults).c_str(),
                 isa::client::fault_text(s.latched_faults).c_str());
   out += format("  owner       %s\n", owner_of(info).c_str());
+  if (s.rejected_setpoints > 0) {
+    out += format("  setpoints   %llu rejected, the last from client %llu: %s\n",
+                  static_cast<unsigned long long>(s.rejected_setpoints),
+                  static_cast<unsigned long long>(s.last_rejected_setpoint_client_id),
+                  text_of(s.last_setpoint_rejection).c_str());
+  }
   out += format("  controller  %s, demand %s\n", to_text(s.controller_kind).c_str(),
                 to_text(s.demand_source).c_str());
   out += format("  smc         lambda %.4g rad/s (%.4g Hz), eta %.4g m/s^3, B %.4g, G %.4g\n",
@@ -144,6 +150,8 @@ std::string status_json(const ActuatorInfo& info) {
       .text("transition_reason", text_of(s.transition_reason))
       .unsigned_integer("active_fault_bits", s.active_faults)
       .unsigned_integer("latched_fault_bits", s.latched_faults)
+      .unsigned_integer("rejected_setpoints", s.rejected_setpoints)
+      .text("last_setpoint_rejection", text_of(s.last_setpoint_rejection))
       .text("backend", to_text(s.backend))
       .raw("tuning", tuning_json(s).str())
       .raw("loop", loop_json(s.loop).str())

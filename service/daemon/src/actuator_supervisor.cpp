@@ -167,6 +167,18 @@ std::optional<isa_v1_OwnershipStatus> ActuatorSupervisor::on_instance_lost(std::
 }
 
 std::optional<std::string> ActuatorSupervisor::on_setpoint(const isa_v1_Setpoint& sp) {
+  std::optional<std::string> rejected = check_setpoint(sp);
+  if (rejected) {
+    ++rejected_setpoints_;
+    last_rejected_setpoint_client_ = sp.client_id;
+    // A flood of the same rejection changes Status once; the 2 Hz Status carries the count.
+    if (*rejected != last_setpoint_rejection_) status_changed_ = true;
+    last_setpoint_rejection_ = *rejected;
+  }
+  return rejected;
+}
+
+std::optional<std::string> ActuatorSupervisor::check_setpoint(const isa_v1_Setpoint& sp) {
   const service::SoftLimits& limits = actuator_.config().soft_limits;
   if (!std::isfinite(sp.position_m) || sp.position_m < limits.min_position_m ||
       sp.position_m > limits.max_position_m) {
@@ -340,6 +352,9 @@ void ActuatorSupervisor::fill_status(isa_v1_Status& st) const {
   copy_text(st.transition_reason, reason);
   st.active_faults = machine_.active_faults();
   st.latched_faults = machine_.latched_faults();
+  st.rejected_setpoints = rejected_setpoints_;
+  st.last_rejected_setpoint_client_id = last_rejected_setpoint_client_;
+  copy_text(st.last_setpoint_rejection, last_setpoint_rejection_);
   st.owner_client_id = gate_.owner();
   copy_text(st.owner_name, gate_.owner_name());
   st.controller_kind = static_cast<isa_v1_ControllerKind>(tuning_.controller);

@@ -44,8 +44,8 @@ class ActuatorSupervisor {
                                       std::uint64_t instance);
   // A claim instance is no longer alive; the new OwnershipStatus if that freed the actuator.
   std::optional<isa_v1_OwnershipStatus> on_instance_lost(std::uint64_t instance);
-  // Validates and forwards a setpoint; the rejection reason (for the log) or nothing.
-  // Stale or repeated sequence numbers are dropped silently (isa.idl) and give nothing.
+  // Validates and forwards a setpoint; the rejection reason (for the log, and counted in
+  // Status) or nothing. Stale or repeated sequence numbers are dropped silently (isa.idl).
   std::optional<std::string> on_setpoint(const isa_v1_Setpoint& setpoint);
   // ACCEPTED (handed to the RT side) or REJECTED_* with the reason; the end of an accepted
   // motion (COMPLETED / ABORTED) comes later through take_motion_results().
@@ -72,6 +72,7 @@ class ActuatorSupervisor {
  private:
   void apply(const service::Transition& transition);
   void collect_motion_updates();
+  std::optional<std::string> check_setpoint(const isa_v1_Setpoint& setpoint);
   Verdict admit(std::uint64_t client_id, RequestTopic topic, std::uint64_t request_id);
 
   Actuator& actuator_;
@@ -89,6 +90,10 @@ class ActuatorSupervisor {
   // Watchdog: armed by the first setpoint of an ACTIVE epoch.
   std::int64_t last_setpoint_ns_ = 0;
   bool watchdog_armed_ = false;
+  // Refused setpoints, for Status.
+  std::uint64_t rejected_setpoints_ = 0;
+  std::uint64_t last_rejected_setpoint_client_ = 0;
+  std::string last_setpoint_rejection_;
   // Motions handed to the RT side and not yet ended: tag -> who asked.
   struct PendingMotion {
     std::uint64_t tag, client_id, request_id;
