@@ -1,6 +1,7 @@
 #include "isa/rt/periodic_loop.hpp"
 
 #include <gtest/gtest.h>
+#include <sched.h>
 
 #include <atomic>
 #include <chrono>
@@ -147,6 +148,29 @@ TEST(PeriodicLoop, ReportsRefusedRealTimeSettingsAndRunsAnyway) {
   EXPECT_NE(status.message.find("SCHED_FIFO 1000"), std::string::npos) << status.message;
   while (calls.load() < 3) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   loop.stop();
+}
+
+// rt.cpu: the loop's thread runs on the CPU asked for; a CPU that does not exist is reported
+// and the loop runs anyway.
+TEST(PeriodicLoop, PinsItsThreadToTheConfiguredCpu) {
+  LoopConfig config = quiet_config(kMs);
+  config.cpu = 0;
+  std::atomic<int> cpu_seen{-1};
+  PeriodicLoop pinned(config, [&](const CycleInfo&) { cpu_seen = sched_getcpu(); });
+  const auto status = pinned.start();
+  EXPECT_TRUE(status.pinned) << status.message;
+  while (cpu_seen.load() < 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  pinned.stop();
+  EXPECT_EQ(cpu_seen.load(), 0);
+
+  config.cpu = CPU_SETSIZE + 1;
+  std::atomic<int> calls{0};
+  PeriodicLoop refused(config, [&](const CycleInfo&) { ++calls; });
+  const auto refusal = refused.start();
+  EXPECT_FALSE(refusal.pinned);
+  EXPECT_NE(refusal.message.find("CPU"), std::string::npos) << refusal.message;
+  while (calls.load() < 3) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  refused.stop();
 }
 
 // A callback that sleeps 5 periods once makes the next wake-up late by about 4 periods.

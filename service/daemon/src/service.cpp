@@ -44,6 +44,7 @@ rt::LoopConfig loop_config(const service::RtOptions& rt) {
   config.use_fifo = rt.priority > 0;
   config.fifo_priority = rt.priority > 0 ? rt.priority : 1;
   config.lock_memory = rt.lock_memory;
+  config.cpu = rt.cpu;
   return config;
 }
 
@@ -373,7 +374,8 @@ struct Service::Impl {
                                               [this](const rt::CycleInfo& info) { cycle(info); });
     const rt::PeriodicLoop::StartStatus started = loop->start();
     if ((config.rt.priority > 0 && !started.fifo) ||
-        (config.rt.lock_memory && !started.memory_locked)) {
+        (config.rt.lock_memory && !started.memory_locked) ||
+        (config.rt.cpu >= 0 && !started.pinned)) {
       spdlog::warn("RT loop: {}", started.message);
     } else {
       spdlog::info("RT loop: {}", started.message);
@@ -413,8 +415,6 @@ struct Service::Impl {
     dds.emplace(static_cast<dds_domainid_t>(config.dds.domain_id));
     guard_handle.store(dds->guard.handle());
     spdlog::info("DDS participant on domain {}", config.dds.domain_id);
-    if (config.rt.cpu >= 0)
-      spdlog::warn("rt.cpu = {}: CPU pinning is not implemented yet", config.rt.cpu);
 
     std::thread publisher([this] { telemetry_thread(); });
     start_loop();

@@ -105,6 +105,11 @@ PeriodicLoop::StartStatus PeriodicLoop::start() {
       s.fifo = fifo.ok;
       message += (message.empty() ? "" : "; ") + fifo.message;
     }
+    if (config_.cpu >= 0) {
+      const SetupStatus pin = pin_to_cpu(config_.cpu);
+      s.pinned = pin.ok;
+      message += (message.empty() ? "" : "; ") + pin.message;
+    }
     prefault_stack();
     s.started = true;
     s.message = message.empty() ? "no real-time settings requested" : message;

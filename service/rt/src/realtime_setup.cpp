@@ -32,6 +32,18 @@ SetupStatus set_fifo_priority(int priority) {
   return {true, what + " set"};
 }
 
+SetupStatus pin_to_cpu(int cpu) {
+  const std::string what = "CPU " + std::to_string(cpu);
+  if (cpu < 0 || cpu >= CPU_SETSIZE) return {false, what + ": outside [0, CPU_SETSIZE)"};
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  CPU_SET(cpu, &set);
+  if (const int rc = pthread_setaffinity_np(pthread_self(), sizeof set, &set); rc != 0) {
+    return {false, what + ": " + std::strerror(rc)};
+  }
+  return {true, "pinned to " + what};
+}
+
 void prefault_stack(std::size_t stack_bytes) {
   constexpr std::size_t kMax = 256 * 1024;
   volatile unsigned char buffer[kMax];

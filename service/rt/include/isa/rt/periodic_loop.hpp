@@ -45,6 +45,7 @@ struct LoopConfig {
   bool use_fifo = true;
   int fifo_priority = 80;
   bool lock_memory = true;            // mlockall(MCL_CURRENT | MCL_FUTURE), process-wide
+  int cpu = -1;                       // pin the loop's thread to this CPU; -1: no pinning
   std::int64_t histogram_bin_ns = 0;  // 0: period_ns / 64 (a range of 4 periods)
   // Execution-time histogram bins: a range of one period (longer calls: the open last bin).
   std::int64_t execution_bin_ns() const { return std::max<std::int64_t>(period_ns / 256, 1); }
@@ -120,6 +121,7 @@ class PeriodicLoop {
     bool started = false;
     bool fifo = false;           // SCHED_FIFO in effect
     bool memory_locked = false;  // mlockall in effect
+    bool pinned = false;         // the thread runs on LoopConfig::cpu
     std::string message;         // for the caller to log
   };
 

@@ -18,6 +18,9 @@ SetupStatus lock_memory();
 // SCHED_FIFO at priority for the calling thread.
 SetupStatus set_fifo_priority(int priority);
 
+// Pins the calling thread to one CPU (sched affinity).
+SetupStatus pin_to_cpu(int cpu);
+
 // Touches stack_bytes of the calling thread's stack so later use does not page-fault.
 void prefault_stack(std::size_t stack_bytes = 64 * 1024);
 
