@@ -56,11 +56,6 @@ ActuatorSupervisor::ActuatorSupervisor(Actuator& actuator)
       tuning_(initial_tuning(actuator)),
       motion_bounds_(motion_bounds(actuator.config())) {}
 
-Verdict ActuatorSupervisor::admit(std::uint64_t client_id, RequestTopic topic,
-                                  std::uint64_t request_id) {
-  return gate_.admit(client_id, topic, request_id);
-}
-
 void ActuatorSupervisor::apply(const service::Transition& t) {
   if (!t.changed()) return;
   ++epoch_;
@@ -94,7 +89,7 @@ isa_v1_StateCommandResult ActuatorSupervisor::on_state_command(const isa_v1_Stat
                             std::to_string(service::kCommandCount - 1) + "]");
     return r;
   }
-  const Verdict verdict = admit(command.client_id, RequestTopic::kState, command.request_id);
+  const Verdict verdict = gate_.admit(command.client_id, RequestTopic::kState, command.request_id);
   if (!verdict.accepted()) {
     r.code = verdict.code;
     copy_text(r.reason, verdict.reason);
@@ -113,7 +108,7 @@ isa_v1_TuningResult ActuatorSupervisor::on_tuning(const isa_v1_TuningRequest& re
   r.actuator_id = request.actuator_id;
   r.client_id = request.client_id;
   r.request_id = request.request_id;
-  Verdict verdict = admit(request.client_id, RequestTopic::kTuning, request.request_id);
+  Verdict verdict = gate_.admit(request.client_id, RequestTopic::kTuning, request.request_id);
   if (verdict.accepted()) {
     TuningDecision decision = decide_tuning(request, tuning_, machine_.state(), actuator_.model());
     verdict = std::move(decision.verdict);
@@ -190,7 +185,7 @@ std::optional<std::string> ActuatorSupervisor::check_setpoint(const isa_v1_Setpo
       (!std::isfinite(sp.velocity_m_s) || !std::isfinite(sp.acceleration_m_s2))) {
     return "feed-forward velocity_m_s / acceleration_m_s2 is not finite";
   }
-  const Verdict verdict = admit(sp.client_id, RequestTopic::kSetpoint, sp.sequence_number);
+  const Verdict verdict = gate_.admit(sp.client_id, RequestTopic::kSetpoint, sp.sequence_number);
   if (verdict.code == isa_v1_RESULT_REJECTED_DUPLICATE) return std::nullopt;
   if (!verdict.accepted()) return verdict.reason;
   if (!service::tracking(machine_.state())) {
@@ -224,7 +219,7 @@ MotionReply ActuatorSupervisor::on_motion(const isa_v1_MotionCommand& c) {
   r.actuator_id = c.actuator_id;
   r.client_id = c.client_id;
   r.request_id = c.request_id;
-  const Verdict verdict = admit(c.client_id, RequestTopic::kMotion, c.request_id);
+  const Verdict verdict = gate_.admit(c.client_id, RequestTopic::kMotion, c.request_id);
   if (!verdict.accepted()) {
     r.code = verdict.code;
     copy_text(r.reason, verdict.reason);

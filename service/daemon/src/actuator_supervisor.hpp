@@ -73,7 +73,6 @@ class ActuatorSupervisor {
   void apply(const service::Transition& transition);
   void collect_motion_updates();
   std::optional<std::string> check_setpoint(const isa_v1_Setpoint& setpoint);
-  Verdict admit(std::uint64_t client_id, RequestTopic topic, std::uint64_t request_id);
 
   Actuator& actuator_;
   service::StateMachine machine_;
