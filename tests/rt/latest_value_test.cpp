@@ -55,7 +55,11 @@ TEST(LatestValue, ReaderGetsNewestWriteOnce) {
 TEST(LatestValue, ConcurrentReaderNeverSeesATornOrOlderValue) {
   LatestValue<Pair> box(make(0));
   std::atomic<bool> done{false};
+  std::atomic<bool> reading{false};
   std::thread writer([&] {
+    // Start once the reader runs: on a busy machine the writes could otherwise all be over
+    // before the reader's first read (seen in CI: no read at all).
+    while (!reading.load(std::memory_order_acquire)) std::this_thread::yield();
     for (std::uint64_t i = 1; i <= 500'000; ++i) box.write(make(i));
     done.store(true, std::memory_order_release);
   });
@@ -63,13 +67,14 @@ TEST(LatestValue, ConcurrentReaderNeverSeesATornOrOlderValue) {
   std::uint64_t torn = 0;
   std::uint64_t went_back = 0;
   std::uint64_t last = 0;
-  while (!done.load(std::memory_order_acquire)) {
+  reading.store(true, std::memory_order_release);
+  do {
     const Pair& p = box.read();
     if (!consistent(p)) ++torn;
     if (p.a < last) ++went_back;
     last = p.a;
     ++reads;
-  }
+  } while (!done.load(std::memory_order_acquire));
   writer.join();
   EXPECT_EQ(box.read().a, 500'000u);
   EXPECT_GT(reads, 0u);
