@@ -63,7 +63,6 @@ TEST(LatestValue, ConcurrentReaderNeverSeesATornOrOlderValue) {
     for (std::uint64_t i = 1; i <= 500'000; ++i) box.write(make(i));
     done.store(true, std::memory_order_release);
   });
-  std::uint64_t reads = 0;
   std::uint64_t torn = 0;
   std::uint64_t went_back = 0;
   std::uint64_t last = 0;
@@ -73,11 +72,9 @@ TEST(LatestValue, ConcurrentReaderNeverSeesATornOrOlderValue) {
     if (!consistent(p)) ++torn;
     if (p.a < last) ++went_back;
     last = p.a;
-    ++reads;
   } while (!done.load(std::memory_order_acquire));
   writer.join();
   EXPECT_EQ(box.read().a, 500'000u);
-  EXPECT_GT(reads, 0u);
   EXPECT_EQ(torn, 0u);
   EXPECT_EQ(went_back, 0u);
 }
