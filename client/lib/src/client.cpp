@@ -5,7 +5,7 @@
 
 #include "client_impl.hpp"
 #include "isa/client/identity.hpp"
-#include "text_field.hpp"
+#include "isa/client/text.hpp"
 
 namespace isa::client {
 

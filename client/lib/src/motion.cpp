@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "client_impl.hpp"
-#include "text_field.hpp"
+#include "isa/client/text.hpp"
 
 namespace isa::client {
 

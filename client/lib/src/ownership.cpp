@@ -6,7 +6,8 @@
 #include <algorithm>
 
 #include "client_impl.hpp"
-#include "text_field.hpp"
+#include "isa/client/text.hpp"
+#include "isa/idl/bounded_text.hpp"
 
 namespace isa::client {
 
@@ -64,7 +65,7 @@ OwnershipResult Client::Impl::ownership_request(std::uint32_t actuator_id,
   request.client_id = client_id;
   request.request_id = ++last_request_id;
   request.action = action;
-  copy_text(request.client_name, name);
+  idl::copy_text(request.client_name, name);
   const dds_return_t rc = ownership_writer->write(request);
   if (rc < 0)
     throw ClientError(std::string("writing isa/v1/ownership_request: ") + idl::error_text(rc));

@@ -1,7 +1,7 @@
 #include "isa/client/tuning.hpp"
 
 #include "client_impl.hpp"
-#include "text_field.hpp"
+#include "isa/client/text.hpp"
 
 namespace isa::client {
 

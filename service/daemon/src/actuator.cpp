@@ -161,7 +161,9 @@ double Actuator::safe_command(std::int64_t now_ns, const plant::SensorFrame& fra
     case supervision::SafeAction::kNullSpool:
       break;
   }
-  pipeline_.enter(motion::PipelineMode::kOpenLoop, estimate.position_m, 0.0);
+  // A later fault can end a hold in the safe state: the demand then follows the piston.
+  if (pipeline_.mode() != motion::PipelineMode::kOpenLoop)
+    pipeline_.enter(motion::PipelineMode::kOpenLoop, estimate.position_m, 0.0);
   pipeline_.step(now_ns, dt, frame, estimate.position_m);
   return 0.0;
 }

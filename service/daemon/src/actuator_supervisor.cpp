@@ -1,36 +1,26 @@
 #include "actuator_supervisor.hpp"
 
 #include <spdlog/spdlog.h>
-#include <time.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
-#include <cstring>
 #include <string_view>
 #include <utility>
 
 #include "isa/config/field_visitor.hpp"
+#include "isa/idl/bounded_text.hpp"
+#include "isa/rt/clock.hpp"
 
 namespace isa::daemon {
-
-std::int64_t monotonic_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
 
 namespace {
 
 // A setpoint's time_ns must be 0 or this close to the service's clock.
 constexpr std::int64_t kSetpointTimeWindow_ns = 10'000'000'000;
 
-template <std::size_t N>
-void copy_text(char (&out)[N], std::string_view text) {
-  const std::size_t n = std::min(text.size(), N - 1);
-  std::memcpy(out, text.data(), n);
-  out[n] = '\0';
-}
+using idl::copy_text;
+using rt::monotonic_now_ns;
 
 isa_v1_ActuatorState to_idl(service::State state) {
   return static_cast<isa_v1_ActuatorState>(state);
@@ -60,7 +50,7 @@ void ActuatorSupervisor::apply(const service::Transition& t) {
   if (!t.changed()) return;
   ++epoch_;
   previous_state_ = t.from;
-  transition_time_ns_ = monotonic_ns();
+  transition_time_ns_ = monotonic_now_ns();
   transition_reason_ = t.reason;
   status_changed_ = true;
   watchdog_armed_ = false;
@@ -192,7 +182,7 @@ std::optional<std::string> ActuatorSupervisor::check_setpoint(const isa_v1_Setpo
     return "the actuator is " + std::string(service::to_string(machine_.state())) +
            ": setpoints are followed in ACTIVE";
   }
-  const std::int64_t now = monotonic_ns();
+  const std::int64_t now = monotonic_now_ns();
   if (sp.time_ns != 0 && std::llabs(sp.time_ns - now) > kSetpointTimeWindow_ns) {
     return "time_ns = " + std::to_string(sp.time_ns) + " is more than 10 s from the service's " +
            "clock (now " + std::to_string(now) + "); 0 means now";
@@ -324,7 +314,7 @@ void ActuatorSupervisor::poll() {
   }
   const service::State state = machine_.state();
   if (state == service::State::kActive && watchdog_armed_ &&
-      monotonic_ns() - last_setpoint_ns_ >
+      monotonic_now_ns() - last_setpoint_ns_ >
           std::llround(actuator_.config().supervision.setpoint_timeout_s * 1e9)) {
     apply(machine_.handle(service::Event::kSetpointTimeout));
   }
@@ -337,7 +327,7 @@ void ActuatorSupervisor::fill_status(isa_v1_Status& st) const {
   const service::ActuatorConfig& c = actuator_.config();
   st.actuator_id = c.id;
   copy_text(st.actuator_name, c.name);
-  st.time_ns = monotonic_ns();
+  st.time_ns = monotonic_now_ns();
   st.state = to_idl(machine_.state());
   st.previous_state = to_idl(previous_state_);
   st.transition_time_ns = transition_time_ns_;

@@ -20,9 +20,6 @@
 
 namespace isa::daemon {
 
-// CLOCK_MONOTONIC in ns: the service's time base (isa.idl).
-std::int64_t monotonic_ns();
-
 // A MotionResult and the storage its sweep sequence points into.
 struct MotionReply {
   isa_v1_MotionResult message{};

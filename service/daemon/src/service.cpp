@@ -10,7 +10,9 @@
 
 #include "actuator.hpp"
 #include "actuator_supervisor.hpp"
+#include "isa/idl/bounded_text.hpp"
 #include "isa/idl/dds.hpp"
+#include "isa/rt/clock.hpp"
 #include "isa/rt/periodic_loop.hpp"
 #include "isa/rt/spsc_ring.hpp"
 #include "isa/rt/wakeup.hpp"
@@ -63,7 +65,7 @@ class RateLimitedWarning {
  public:
   template <class... Args>
   void operator()(spdlog::format_string_t<Args...> format, Args&&... args) {
-    const std::int64_t now = monotonic_ns();
+    const std::int64_t now = rt::monotonic_now_ns();
     if (now - last_ns_ < 1'000'000'000) {
       ++suppressed_;
       return;
@@ -219,8 +221,7 @@ struct Service::Impl {
     r.client_id = request.client_id;
     r.request_id = request.request_id;
     r.code = isa_v1_RESULT_REJECTED_UNKNOWN_ACTUATOR;
-    const std::string reason = unknown_actuator(request.actuator_id);
-    std::snprintf(r.reason, sizeof r.reason, "%s", reason.c_str());
+    idl::copy_text(r.reason, unknown_actuator(request.actuator_id));
     return r;
   }
 
@@ -268,8 +269,7 @@ struct Service::Impl {
               reply.message.client_id = command.client_id;
               reply.message.request_id = command.request_id;
               reply.message.code = isa_v1_RESULT_REJECTED_UNKNOWN_ACTUATOR;
-              std::snprintf(reply.message.reason, sizeof reply.message.reason, "%s",
-                            unknown_actuator(command.actuator_id).c_str());
+              idl::copy_text(reply.message.reason, unknown_actuator(command.actuator_id));
             }
             log_result("motion command", reply.message);
             write_or_warn(dds->motion_result, reply.bind(), "motion result");
@@ -390,13 +390,13 @@ struct Service::Impl {
       if (s.state() == service::State::kActive) s.handle(service::Event::kHold);
     }
     publish_changed_status();
-    const std::int64_t deadline = monotonic_ns() + kShutdownStop_ns;
+    const std::int64_t deadline = rt::monotonic_now_ns() + kShutdownStop_ns;
     auto stopping = [&] {
       return std::any_of(supervisors.begin(), supervisors.end(), [](const ActuatorSupervisor& s) {
         return s.state() == service::State::kStopping;
       });
     };
-    while (stopping() && monotonic_ns() < deadline) {
+    while (stopping() && rt::monotonic_now_ns() < deadline) {
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
       poll_supervisors();
     }
@@ -434,7 +434,7 @@ struct Service::Impl {
       waitset.attach(conditions.back(), static_cast<dds_attach_t>(conditions.size()));
     }
     waitset.attach(dds->guard.handle(), 0);
-    std::int64_t next_status_ns = monotonic_ns() + kStatusPeriod_ns;
+    std::int64_t next_status_ns = rt::monotonic_now_ns() + kStatusPeriod_ns;
     while (!stop.load(std::memory_order_acquire)) {
       waitset.wait(kCommandPoll_ns);
       handle_ownership();
@@ -443,10 +443,11 @@ struct Service::Impl {
       handle_motion_commands();
       handle_setpoints();
       poll_supervisors();
-      if (monotonic_ns() >= next_status_ns) {
+      if (rt::monotonic_now_ns() >= next_status_ns) {
         periodic_status();
         next_status_ns += kStatusPeriod_ns;
-        if (next_status_ns < monotonic_ns()) next_status_ns = monotonic_ns() + kStatusPeriod_ns;
+        if (next_status_ns < rt::monotonic_now_ns())
+          next_status_ns = rt::monotonic_now_ns() + kStatusPeriod_ns;
       }
     }
 

@@ -8,18 +8,13 @@
 #include <stdexcept>
 #include <utility>
 
+#include "isa/rt/clock.hpp"
 #include "isa/rt/realtime_setup.hpp"
 
 namespace isa::rt {
 namespace {
 
 constexpr std::int64_t kNsPerS = 1'000'000'000;
-
-std::int64_t monotonic_now_ns() noexcept {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * kNsPerS + ts.tv_nsec;
-}
 
 void sleep_until_ns(std::int64_t deadline_ns) noexcept {
   timespec ts{};
