@@ -49,9 +49,7 @@ ActuatorSupervisor::ActuatorSupervisor(Actuator& actuator)
 void ActuatorSupervisor::apply(const service::Transition& t) {
   if (!t.changed()) return;
   ++epoch_;
-  previous_state_ = t.from;
   transition_time_ns_ = monotonic_now_ns();
-  transition_reason_ = t.reason;
   status_changed_ = true;
   watchdog_armed_ = false;
   const service::Supervision& s = actuator_.config().supervision;
@@ -329,10 +327,11 @@ void ActuatorSupervisor::fill_status(isa_v1_Status& st) const {
   copy_text(st.actuator_name, c.name);
   st.time_ns = monotonic_now_ns();
   st.state = to_idl(machine_.state());
-  st.previous_state = to_idl(previous_state_);
+  const service::Transition& last = machine_.last_transition();
+  st.previous_state = to_idl(last.from);
   st.transition_time_ns = transition_time_ns_;
-  std::string reason(service::to_string(transition_reason_));
-  if (transition_reason_ == service::Reason::kFaultDetected && !fault_detail_.empty())
+  std::string reason(service::to_string(last.reason));
+  if (last.reason == service::Reason::kFaultDetected && !fault_detail_.empty())
     reason += " (" + fault_detail_ + ")";
   copy_text(st.transition_reason, reason);
   st.active_faults = machine_.active_faults();

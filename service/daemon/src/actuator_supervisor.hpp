@@ -78,9 +78,7 @@ class ActuatorSupervisor {
   motion::MotionBounds motion_bounds_;
   std::uint64_t tuning_serial_ = 0;
   std::uint64_t epoch_ = 0;
-  service::State previous_state_ = service::State::kInit;
   std::int64_t transition_time_ns_ = 0;
-  service::Reason transition_reason_ = service::Reason::kNotApplicable;
   std::string fault_detail_;  // the RT side's text of the first fault, for Status
   bool status_changed_ = true;
   // Watchdog: armed by the first setpoint of an ACTIVE epoch.
