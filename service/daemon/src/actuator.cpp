@@ -177,8 +177,8 @@ void Actuator::step(const rt::CycleInfo& info, service::FaultSet loop_faults,
 
   ModeCommand mode;
   if (mode_in.read_new(mode) && mode.epoch != mode_.epoch) enter(mode, estimate);
-  TuningCommand tuning;
-  if (tuning_in.read_new(tuning)) apply(tuning.tuning);
+  ActiveTuning tuning;
+  if (tuning_in.read_new(tuning)) apply(tuning);
   SetpointCommand setpoint;
   if (setpoint_in.read_new(setpoint) && setpoint.epoch == mode_.epoch && !fault_latched_)
     pipeline_.push_setpoint(setpoint.setpoint, setpoint.arrival_ns);
@@ -224,8 +224,7 @@ void Actuator::step(const rt::CycleInfo& info, service::FaultSet loop_faults,
     telemetry->limit_flags = limit_flags;
     telemetry->active_faults = faults;
     const bool at_rest = !fault_latched_ && pipeline_.output().at_rest;
-    feedback_out.write(RtFeedback{mode_.epoch, at_rest, estimate.position_m, faults,
-                                  latched_faults_, fault_reason_});
+    feedback_out.write(RtFeedback{mode_.epoch, at_rest, faults, latched_faults_, fault_reason_});
   }
 }
 

@@ -72,16 +72,9 @@ struct SweepResult {
 struct RtFeedback {
   std::uint64_t epoch = 0;               // the mode epoch the RT side runs
   bool at_rest = false;                  // STOPPING: the demand has come to rest at its stop target
-  double position_m = 0.0;               // estimated piston position
   service::FaultSet active_faults = 0;   // fault causes the RT monitor sees now
   service::FaultSet latched_faults = 0;  // every fault the RT side latched since the reset
   std::array<char, 96> fault_reason{};   // the first latched fault, for people
-};
-
-// Non-RT -> RT: a validated tuning to apply at the next cycle boundary.
-struct TuningCommand {
-  ActiveTuning tuning;
-  std::uint64_t serial = 0;  // +1 per accepted request
 };
 
 // RT -> non-RT through the telemetry ring: a plain struct (not the DDS type).
@@ -123,7 +116,7 @@ class Actuator {
 
   rt::LatestValue<ModeCommand> mode_in;
   rt::LatestValue<SetpointCommand> setpoint_in;
-  rt::LatestValue<TuningCommand> tuning_in;
+  rt::LatestValue<ActiveTuning> tuning_in;  // validated: applied at the next cycle
   rt::SpscRing<MotionRequest, 16> motion_in;
   rt::SpscRing<MotionUpdate, 64> motion_out;
   rt::LatestValue<SweepResult> sweep_out;

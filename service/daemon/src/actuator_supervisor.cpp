@@ -102,7 +102,7 @@ isa_v1_TuningResult ActuatorSupervisor::on_tuning(const isa_v1_TuningRequest& re
     verdict = std::move(decision.verdict);
     if (verdict.accepted()) {
       tuning_ = decision.tuning;
-      actuator_.tuning_in.write(TuningCommand{tuning_, ++tuning_serial_});
+      actuator_.tuning_in.write(tuning_);
       status_changed_ = true;
     }
   }

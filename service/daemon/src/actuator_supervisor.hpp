@@ -76,7 +76,6 @@ class ActuatorSupervisor {
   CommandGate gate_;
   ActiveTuning tuning_;
   motion::MotionBounds motion_bounds_;
-  std::uint64_t tuning_serial_ = 0;
   std::uint64_t epoch_ = 0;
   std::int64_t transition_time_ns_ = 0;
   std::string fault_detail_;  // the RT side's text of the first fault, for Status
