@@ -5,13 +5,16 @@
 namespace isa::idl {
 namespace {
 
-constexpr bool table_is_indexed_by_topic() {
-  for (std::size_t i = 0; i < kQosTable.size(); ++i) {
-    if (static_cast<std::size_t>(kQosTable[i].topic) != i) return false;
+template <std::size_t N>
+constexpr bool table_is_indexed_by_topic(const std::array<QosProfile, N>& table) {
+  for (std::size_t i = 0; i < table.size(); ++i) {
+    if (static_cast<std::size_t>(table[i].topic) != i) return false;
   }
   return true;
 }
-static_assert(table_is_indexed_by_topic(), "kQosTable rows must be in TopicKind order");
+static_assert(table_is_indexed_by_topic(kQosTable), "kQosTable rows must be in TopicKind order");
+static_assert(table_is_indexed_by_topic(kQosTableV2),
+              "kQosTableV2 rows must be in TopicKind order");
 
 }  // namespace
 

@@ -5,6 +5,7 @@
 
 dds:
   domain_id: 0                    # 0..232; the network config comes from CYCLONEDDS_URI
+  publish_v1: true                # also the frozen isa/v1 topics beside isa/v2 (false: v2 only)
 
 rt:
   period_s: 100.0e-6              # loop period: 10 kHz

@@ -53,7 +53,7 @@ TEST(IsactlArguments, RejectionsNameFlagValueAndRange) {
 TEST(IsactlSteps, MoveInSi) {
   const Step step = parse_step("move --to-mm 50 --max-velocity-mm-s 100");
   EXPECT_EQ(step.kind, StepKind::kMotion);
-  EXPECT_EQ(step.motion.kind, isa_v1_MOTION_MOVE_TO);
+  EXPECT_EQ(step.motion.kind, isa_v2_MOTION_MOVE_TO);
   EXPECT_DOUBLE_EQ(step.motion.target_position_m, 0.05);
   EXPECT_DOUBLE_EQ(step.motion.max_velocity_m_s, 0.1);
   EXPECT_DOUBLE_EQ(step.motion.max_acceleration_m_s2, 0.0);
@@ -71,7 +71,7 @@ TEST(IsactlSteps, SweepAndSine) {
   const Step sweep = parse_step(
       "sweep --centre-mm 50 --amplitude-mm 1 --from-hz 2 --to-hz 80 --points 12 "
       "--measure-cycles 4");
-  EXPECT_EQ(sweep.motion.kind, isa_v1_MOTION_SWEEP);
+  EXPECT_EQ(sweep.motion.kind, isa_v2_MOTION_SWEEP);
   EXPECT_DOUBLE_EQ(sweep.motion.amplitude_m, 0.001);
   EXPECT_DOUBLE_EQ(sweep.motion.start_frequency_Hz, 2.0);
   EXPECT_DOUBLE_EQ(sweep.motion.stop_frequency_Hz, 80.0);
@@ -80,18 +80,18 @@ TEST(IsactlSteps, SweepAndSine) {
   EXPECT_EQ(sweep.motion.measure_cycles, 4u);
 
   const Step sine = parse_step("sine --centre-mm 40 --amplitude-mm 2 --frequency-hz 5");
-  EXPECT_EQ(sine.motion.kind, isa_v1_MOTION_SINE);
+  EXPECT_EQ(sine.motion.kind, isa_v2_MOTION_SINE);
   EXPECT_DOUBLE_EQ(sine.motion.centre_position_m, 0.04);
   EXPECT_DOUBLE_EQ(sine.motion.duration_s, 0.0);
 }
 
 TEST(IsactlSteps, StateCommandsAndTune) {
-  EXPECT_EQ(parse_step("quick-stop").state_command, isa_v1_STATE_COMMAND_QUICK_STOP);
+  EXPECT_EQ(parse_step("quick-stop").state_command, isa_v2_STATE_COMMAND_QUICK_STOP);
   EXPECT_EQ(parse_step("activate").kind, StepKind::kStateCommand);
   const Step tune = parse_step("tune --lambda-hz 40 --controller linear");
   ASSERT_TRUE(tune.tuning.lambda_rad_s.has_value());
   EXPECT_DOUBLE_EQ(*tune.tuning.lambda_rad_s, 2.0 * std::numbers::pi * 40.0);
-  EXPECT_EQ(tune.tuning.controller, isa_v1_CONTROLLER_LINEAR);
+  EXPECT_EQ(tune.tuning.controller, isa_v2_CONTROLLER_LINEAR);
   EXPECT_FALSE(tune.tuning.demand_source.has_value());
   EXPECT_TRUE(tune.tuning.changes_smc());
   EXPECT_FALSE(tune.tuning.changes_linear());

@@ -99,8 +99,8 @@ class EndToEnd : public ::testing::Test {
 };
 
 // Latest telemetry sample of the actuator (waits for one).
-std::optional<isa_v1_Telemetry> latest_telemetry(isa::client::TelemetrySubscription& telemetry) {
-  std::optional<isa_v1_Telemetry> latest;
+std::optional<isa_v2_Telemetry> latest_telemetry(isa::client::TelemetrySubscription& telemetry) {
+  std::optional<isa_v2_Telemetry> latest;
   const auto deadline = Clock::now() + 5s;
   while (!latest && Clock::now() < deadline) {
     telemetry.wait(100ms);
@@ -118,7 +118,7 @@ bool settles_at(isa::client::TelemetrySubscription& telemetry, double target_m,
   while (inside < 50 && Clock::now() < deadline) {
     telemetry.wait(100ms);
     for (auto batch = telemetry.take(); !batch.empty(); batch = telemetry.take()) {
-      for (const isa_v1_Telemetry& t : batch) {
+      for (const isa_v2_Telemetry& t : batch) {
         last_m = t.piston_position_m;
         inside = std::abs(last_m - target_m) < kPositionTolerance_m ? inside + 1 : 0;
       }
@@ -229,18 +229,18 @@ TEST_F(EndToEnd, LibraryClaimEnableActivateMoveReachesTarget) {
   isa::client::TelemetrySubscription telemetry(client, {actuator_});
   ASSERT_TRUE(client.wait_for_status(actuator_, 20s).has_value());
   const isa::client::OwnershipResult claimed = client.claim(actuator_, 10s);
-  ASSERT_EQ(claimed.code, isa_v1_RESULT_ACCEPTED) << claimed.reason;
+  ASSERT_EQ(claimed.code, isa_v2_RESULT_ACCEPTED) << claimed.reason;
   EXPECT_EQ(claimed.owner_client_id, client.client_id());
-  ASSERT_EQ(client.command(actuator_, isa_v1_STATE_COMMAND_ENABLE, 10s).state_after,
-            isa_v1_STATE_HOLD);
-  ASSERT_EQ(client.command(actuator_, isa_v1_STATE_COMMAND_ACTIVATE, 10s).state_after,
-            isa_v1_STATE_ACTIVE);
-  const std::optional<isa_v1_Telemetry> start = latest_telemetry(telemetry);
+  ASSERT_EQ(client.command(actuator_, isa_v2_STATE_COMMAND_ENABLE, 10s).state_after,
+            isa_v2_STATE_HOLD);
+  ASSERT_EQ(client.command(actuator_, isa_v2_STATE_COMMAND_ACTIVATE, 10s).state_after,
+            isa_v2_STATE_ACTIVE);
+  const std::optional<isa_v2_Telemetry> start = latest_telemetry(telemetry);
   ASSERT_TRUE(start.has_value());
   const double target_m = start->piston_position_m + 0.004;
   const isa::client::MotionResult moved =
       client.run_motion(actuator_, isa::client::move_to(target_m), 10s, 10s);
-  ASSERT_EQ(moved.code, isa_v1_RESULT_COMPLETED) << moved.reason;
+  ASSERT_EQ(moved.code, isa_v2_RESULT_COMPLETED) << moved.reason;
   double last_m = NAN;
   EXPECT_TRUE(settles_at(telemetry, target_m, 5s, last_m))
       << "piston at " << last_m << " m, target " << target_m << " m";
@@ -252,13 +252,13 @@ TEST_F(EndToEnd, SetpointStreamIsFollowed) {
   isa::client::TelemetrySubscription telemetry(client, {actuator_});
   isa::client::SetpointStream setpoints(client, actuator_);
   ASSERT_TRUE(client.wait_for_status(actuator_, 20s).has_value());
-  ASSERT_EQ(client.claim(actuator_, 10s).code, isa_v1_RESULT_ACCEPTED);
-  ASSERT_EQ(client.command(actuator_, isa_v1_STATE_COMMAND_ENABLE, 10s).code,
-            isa_v1_RESULT_ACCEPTED);
-  ASSERT_EQ(client.command(actuator_, isa_v1_STATE_COMMAND_ACTIVATE, 10s).code,
-            isa_v1_RESULT_ACCEPTED);
+  ASSERT_EQ(client.claim(actuator_, 10s).code, isa_v2_RESULT_ACCEPTED);
+  ASSERT_EQ(client.command(actuator_, isa_v2_STATE_COMMAND_ENABLE, 10s).code,
+            isa_v2_RESULT_ACCEPTED);
+  ASSERT_EQ(client.command(actuator_, isa_v2_STATE_COMMAND_ACTIVATE, 10s).code,
+            isa_v2_RESULT_ACCEPTED);
   ASSERT_TRUE(setpoints.wait_for_service(10s));
-  const std::optional<isa_v1_Telemetry> start = latest_telemetry(telemetry);
+  const std::optional<isa_v2_Telemetry> start = latest_telemetry(telemetry);
   ASSERT_TRUE(start.has_value());
   const double target_m = start->piston_position_m - 0.003;
   // A stream must keep coming (the service's setpoint watchdog): one every 10 ms while
@@ -270,7 +270,7 @@ TEST_F(EndToEnd, SetpointStreamIsFollowed) {
     ASSERT_GE(setpoints.send(target_m), 0);
     telemetry.wait(10ms);
     for (auto batch = telemetry.take(); !batch.empty(); batch = telemetry.take()) {
-      for (const isa_v1_Telemetry& t : batch) {
+      for (const isa_v2_Telemetry& t : batch) {
         last_m = t.piston_position_m;
         inside = std::abs(last_m - target_m) < kPositionTolerance_m ? inside + 1 : 0;
       }
@@ -332,10 +332,10 @@ TEST_F(EndToEnd, TwoServicesOnOneDomain) {
   const std::vector<isa::client::ActuatorInfo> seen = client.discover(20s, 1s);
   ASSERT_GE(seen.size(), 2u);
   for (const std::uint32_t id : {actuator_, second}) {
-    ASSERT_EQ(client.claim(id, 10s).code, isa_v1_RESULT_ACCEPTED) << id;
-    const isa::client::StateCommandResult r = client.command(id, isa_v1_STATE_COMMAND_ENABLE, 10s);
-    EXPECT_EQ(r.code, isa_v1_RESULT_ACCEPTED) << id << ": " << r.reason;
-    EXPECT_EQ(r.state_after, isa_v1_STATE_HOLD) << id;
+    ASSERT_EQ(client.claim(id, 10s).code, isa_v2_RESULT_ACCEPTED) << id;
+    const isa::client::StateCommandResult r = client.command(id, isa_v2_STATE_COMMAND_ENABLE, 10s);
+    EXPECT_EQ(r.code, isa_v2_RESULT_ACCEPTED) << id << ": " << r.reason;
+    EXPECT_EQ(r.state_after, isa_v2_STATE_HOLD) << id;
   }
 }
 
@@ -344,16 +344,16 @@ TEST_F(EndToEnd, SecondClientIsRejected) {
   isa::client::Client owner(domain_, "the-owner");
   isa::client::Client other(domain_, "the-other");
   ASSERT_TRUE(owner.wait_for_status(actuator_, 20s).has_value());
-  ASSERT_EQ(owner.claim(actuator_, 10s).code, isa_v1_RESULT_ACCEPTED);
+  ASSERT_EQ(owner.claim(actuator_, 10s).code, isa_v2_RESULT_ACCEPTED);
   const isa::client::OwnershipResult refused = other.claim(actuator_, 10s);
-  EXPECT_EQ(refused.code, isa_v1_RESULT_REJECTED_NOT_OWNER);
+  EXPECT_EQ(refused.code, isa_v2_RESULT_REJECTED_NOT_OWNER);
   EXPECT_NE(refused.reason.find("the-owner"), std::string::npos) << refused.reason;
   const isa::client::StateCommandResult enable =
-      other.command(actuator_, isa_v1_STATE_COMMAND_ENABLE, 10s);
-  EXPECT_EQ(enable.code, isa_v1_RESULT_REJECTED_NOT_OWNER) << enable.reason;
-  EXPECT_EQ(enable.state_after, isa_v1_STATE_DISABLED);
-  EXPECT_EQ(owner.command(actuator_, isa_v1_STATE_COMMAND_ENABLE, 10s).code,
-            isa_v1_RESULT_ACCEPTED);
+      other.command(actuator_, isa_v2_STATE_COMMAND_ENABLE, 10s);
+  EXPECT_EQ(enable.code, isa_v2_RESULT_REJECTED_NOT_OWNER) << enable.reason;
+  EXPECT_EQ(enable.state_after, isa_v2_STATE_DISABLED);
+  EXPECT_EQ(owner.command(actuator_, isa_v2_STATE_COMMAND_ENABLE, 10s).code,
+            isa_v2_RESULT_ACCEPTED);
 }
 
 TEST_F(EndToEnd, KilledOwnersLeaseFreesTheActuator) {
@@ -364,13 +364,13 @@ TEST_F(EndToEnd, KilledOwnersLeaseFreesTheActuator) {
   const pid_t owner = start_isactl(
       {"--actuator", id(), "--timeout-s", "20", "run", "claim", "watch --duration-s 60"});
   auto owner_id = [&] {
-    const std::optional<isa_v1_OwnershipStatus> s = observer.ownership(actuator_);
+    const std::optional<isa_v2_OwnershipStatus> s = observer.ownership(actuator_);
     return s ? s->owner_client_id : 0;
   };
   const auto claim_deadline = Clock::now() + 20s;
   while (owner_id() == 0 && Clock::now() < claim_deadline) std::this_thread::sleep_for(20ms);
   ASSERT_NE(owner_id(), 0u) << read_text(base_ + ".err");
-  EXPECT_EQ(observer.claim(actuator_, 10s).code, isa_v1_RESULT_REJECTED_NOT_OWNER);
+  EXPECT_EQ(observer.claim(actuator_, 10s).code, isa_v2_RESULT_REJECTED_NOT_OWNER);
 
   ASSERT_EQ(kill(owner, SIGKILL), 0);
   const auto killed = Clock::now();
@@ -378,7 +378,7 @@ TEST_F(EndToEnd, KilledOwnersLeaseFreesTheActuator) {
   const double freed_s = std::chrono::duration<double>(Clock::now() - killed).count();
   EXPECT_EQ(owner_id(), 0u) << "still owned " << freed_s << " s after SIGKILL";
   std::printf("lease freed the actuator %.2f s after SIGKILL of its owner\n", freed_s);
-  EXPECT_EQ(observer.claim(actuator_, 10s).code, isa_v1_RESULT_ACCEPTED);
+  EXPECT_EQ(observer.claim(actuator_, 10s).code, isa_v2_RESULT_ACCEPTED);
 }
 
 }  // namespace

@@ -12,20 +12,20 @@ FakeService::FakeService(dds_domainid_t domain, StateAnswers state, MotionAnswer
       ownership_(std::move(ownership)) {
   if (state_) {
     state_reader_ =
-        std::make_unique<idl::Reader<isa_v1_StateCommand>>(participant_, state_topic_, 16);
+        std::make_unique<idl::Reader<isa_v2_StateCommand>>(participant_, state_topic_, 16);
     state_writer_ =
-        std::make_unique<idl::Writer<isa_v1_StateCommandResult>>(participant_, state_result_topic_);
+        std::make_unique<idl::Writer<isa_v2_StateCommandResult>>(participant_, state_result_topic_);
   }
   if (motion_) {
     motion_reader_ =
-        std::make_unique<idl::Reader<isa_v1_MotionCommand>>(participant_, motion_topic_, 16);
+        std::make_unique<idl::Reader<isa_v2_MotionCommand>>(participant_, motion_topic_, 16);
     motion_writer_ =
-        std::make_unique<idl::Writer<isa_v1_MotionResult>>(participant_, motion_result_topic_);
+        std::make_unique<idl::Writer<isa_v2_MotionResult>>(participant_, motion_result_topic_);
   }
   if (ownership_) {
     ownership_reader_ =
-        std::make_unique<idl::Reader<isa_v1_OwnershipRequest>>(participant_, ownership_topic_, 16);
-    ownership_writer_ = std::make_unique<idl::Writer<isa_v1_OwnershipStatus>>(
+        std::make_unique<idl::Reader<isa_v2_OwnershipRequest>>(participant_, ownership_topic_, 16);
+    ownership_writer_ = std::make_unique<idl::Writer<isa_v2_OwnershipStatus>>(
         participant_, ownership_status_topic_);
   }
   thread_ = std::thread([this] { serve(); });
@@ -37,9 +37,9 @@ FakeService::~FakeService() {
 }
 
 void FakeService::publish_status(std::uint32_t actuator_id) {
-  isa_v1_Status status{};
+  isa_v2_Status status{};
   status.actuator_id = actuator_id;
-  status.state = isa_v1_STATE_DISABLED;
+  status.state = isa_v2_STATE_DISABLED;
   if (status_writer_.write(status) < 0) throw std::runtime_error("fake Status write failed");
 }
 
@@ -67,16 +67,16 @@ void FakeService::serve() {
   while (!stop_.triggered()) {
     waitset.wait(DDS_SECS(1));
     if (state_reader_ && state_reader_->take() > 0) {
-      state_reader_->for_each_valid([&](const isa_v1_StateCommand& c, const dds_sample_info_t&) {
+      state_reader_->for_each_valid([&](const isa_v2_StateCommand& c, const dds_sample_info_t&) {
         note(c.request_id);
-        for (const isa_v1_StateCommandResult& r : state_(c)) state_writer_->write(r);
+        for (const isa_v2_StateCommandResult& r : state_(c)) state_writer_->write(r);
       });
     }
     if (motion_reader_ && motion_reader_->take() > 0) {
-      motion_reader_->for_each_valid([&](const isa_v1_MotionCommand& c, const dds_sample_info_t&) {
+      motion_reader_->for_each_valid([&](const isa_v2_MotionCommand& c, const dds_sample_info_t&) {
         note(c.request_id);
         for (MotionAnswer& a : motion_(c)) {
-          isa_v1_MotionResult r{};
+          isa_v2_MotionResult r{};
           r.actuator_id = c.actuator_id;
           r.client_id = c.client_id;
           r.request_id = a.request_id;
@@ -90,7 +90,7 @@ void FakeService::serve() {
     }
     if (ownership_reader_ && ownership_reader_->take() > 0) {
       ownership_reader_->for_each_valid(
-          [&](const isa_v1_OwnershipRequest& request, const dds_sample_info_t&) {
+          [&](const isa_v2_OwnershipRequest& request, const dds_sample_info_t&) {
             note(request.request_id);
             ownership_writer_->write(ownership_(request));
           });

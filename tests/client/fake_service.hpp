@@ -15,16 +15,16 @@ namespace isa::client::test {
 
 struct MotionAnswer {
   std::uint64_t request_id = 0;
-  isa_v1_ResultCode code = isa_v1_RESULT_ACCEPTED;
-  std::vector<isa_v1_SweepPoint> sweep;
+  isa_v2_ResultCode code = isa_v2_RESULT_ACCEPTED;
+  std::vector<isa_v2_SweepPoint> sweep;
 };
 
 class FakeService {
  public:
   using StateAnswers =
-      std::function<std::vector<isa_v1_StateCommandResult>(const isa_v1_StateCommand&)>;
-  using MotionAnswers = std::function<std::vector<MotionAnswer>(const isa_v1_MotionCommand&)>;
-  using OwnershipAnswer = std::function<isa_v1_OwnershipStatus(const isa_v1_OwnershipRequest&)>;
+      std::function<std::vector<isa_v2_StateCommandResult>(const isa_v2_StateCommand&)>;
+  using MotionAnswers = std::function<std::vector<MotionAnswer>(const isa_v2_MotionCommand&)>;
+  using OwnershipAnswer = std::function<isa_v2_OwnershipStatus(const isa_v2_OwnershipRequest&)>;
 
   // Empty answer functions: that topic is not read at all (no service for it).
   FakeService(dds_domainid_t domain, StateAnswers state, MotionAnswers motion,
@@ -38,23 +38,23 @@ class FakeService {
   void serve();
 
   idl::Participant participant_;
-  idl::Topic<isa_v1_Status> status_topic_{participant_};
-  idl::Writer<isa_v1_Status> status_writer_{participant_, status_topic_};
-  idl::Topic<isa_v1_StateCommand> state_topic_{participant_};
-  idl::Topic<isa_v1_StateCommandResult> state_result_topic_{participant_};
-  idl::Topic<isa_v1_MotionCommand> motion_topic_{participant_};
-  idl::Topic<isa_v1_MotionResult> motion_result_topic_{participant_};
-  idl::Topic<isa_v1_OwnershipRequest> ownership_topic_{participant_};
-  idl::Topic<isa_v1_OwnershipStatus> ownership_status_topic_{participant_};
+  idl::Topic<isa_v2_Status> status_topic_{participant_};
+  idl::Writer<isa_v2_Status> status_writer_{participant_, status_topic_};
+  idl::Topic<isa_v2_StateCommand> state_topic_{participant_};
+  idl::Topic<isa_v2_StateCommandResult> state_result_topic_{participant_};
+  idl::Topic<isa_v2_MotionCommand> motion_topic_{participant_};
+  idl::Topic<isa_v2_MotionResult> motion_result_topic_{participant_};
+  idl::Topic<isa_v2_OwnershipRequest> ownership_topic_{participant_};
+  idl::Topic<isa_v2_OwnershipStatus> ownership_status_topic_{participant_};
   StateAnswers state_;
   MotionAnswers motion_;
   OwnershipAnswer ownership_;
-  std::unique_ptr<idl::Reader<isa_v1_StateCommand>> state_reader_;
-  std::unique_ptr<idl::Writer<isa_v1_StateCommandResult>> state_writer_;
-  std::unique_ptr<idl::Reader<isa_v1_MotionCommand>> motion_reader_;
-  std::unique_ptr<idl::Writer<isa_v1_MotionResult>> motion_writer_;
-  std::unique_ptr<idl::Reader<isa_v1_OwnershipRequest>> ownership_reader_;
-  std::unique_ptr<idl::Writer<isa_v1_OwnershipStatus>> ownership_writer_;
+  std::unique_ptr<idl::Reader<isa_v2_StateCommand>> state_reader_;
+  std::unique_ptr<idl::Writer<isa_v2_StateCommandResult>> state_writer_;
+  std::unique_ptr<idl::Reader<isa_v2_MotionCommand>> motion_reader_;
+  std::unique_ptr<idl::Writer<isa_v2_MotionResult>> motion_writer_;
+  std::unique_ptr<idl::Reader<isa_v2_OwnershipRequest>> ownership_reader_;
+  std::unique_ptr<idl::Writer<isa_v2_OwnershipStatus>> ownership_writer_;
   idl::GuardCondition stop_{participant_};
   mutable std::mutex mutex_;
   std::vector<std::uint64_t> request_ids_;

@@ -20,15 +20,15 @@ using isa::client::test::MotionAnswer;
 constexpr std::uint32_t kActuator = 1;
 constexpr std::uint64_t kOtherClient = 0xabcdef;
 
-isa_v1_StateCommandResult state_result(const isa_v1_StateCommand& c, std::uint64_t client,
-                                       std::uint64_t request, isa_v1_ResultCode code) {
-  isa_v1_StateCommandResult r{};
+isa_v2_StateCommandResult state_result(const isa_v2_StateCommand& c, std::uint64_t client,
+                                       std::uint64_t request, isa_v2_ResultCode code) {
+  isa_v2_StateCommandResult r{};
   r.actuator_id = c.actuator_id;
   r.client_id = client;
   r.request_id = request;
   r.code = code;
-  r.state_before = isa_v1_STATE_DISABLED;
-  r.state_after = code == isa_v1_RESULT_ACCEPTED ? isa_v1_STATE_HOLD : isa_v1_STATE_DISABLED;
+  r.state_before = isa_v2_STATE_DISABLED;
+  r.state_after = code == isa_v2_RESULT_ACCEPTED ? isa_v2_STATE_HOLD : isa_v2_STATE_DISABLED;
   return r;
 }
 
@@ -45,21 +45,21 @@ TEST_F(ClientRequests, StateResultMatchedByClientAndRequestId) {
   // its own.
   FakeService service(
       domain_,
-      [](const isa_v1_StateCommand& c) {
+      [](const isa_v2_StateCommand& c) {
         return std::vector{
-            state_result(c, kOtherClient, c.request_id, isa_v1_RESULT_REJECTED_STATE),
-            state_result(c, c.client_id, c.request_id + 100, isa_v1_RESULT_REJECTED_BUSY),
-            state_result(c, c.client_id, c.request_id, isa_v1_RESULT_REJECTED_UNKNOWN_ACTUATOR),
-            state_result(c, c.client_id, c.request_id, isa_v1_RESULT_ACCEPTED)};
+            state_result(c, kOtherClient, c.request_id, isa_v2_RESULT_REJECTED_STATE),
+            state_result(c, c.client_id, c.request_id + 100, isa_v2_RESULT_REJECTED_BUSY),
+            state_result(c, c.client_id, c.request_id, isa_v2_RESULT_REJECTED_UNKNOWN_ACTUATOR),
+            state_result(c, c.client_id, c.request_id, isa_v2_RESULT_ACCEPTED)};
       },
       nullptr, nullptr);
   service.publish_status(kActuator);
   isa::client::Client client(domain_, "test");
   for (int i = 0; i < 3; ++i) {
     const isa::client::StateCommandResult r =
-        client.command(kActuator, isa_v1_STATE_COMMAND_ENABLE, 5s);
-    EXPECT_EQ(r.code, isa_v1_RESULT_ACCEPTED) << r.reason;
-    EXPECT_EQ(r.state_after, isa_v1_STATE_HOLD);
+        client.command(kActuator, isa_v2_STATE_COMMAND_ENABLE, 5s);
+    EXPECT_EQ(r.code, isa_v2_RESULT_ACCEPTED) << r.reason;
+    EXPECT_EQ(r.state_after, isa_v2_STATE_HOLD);
   }
   EXPECT_EQ(service.request_ids(), (std::vector<std::uint64_t>{1, 2, 3}));
 }
@@ -67,30 +67,30 @@ TEST_F(ClientRequests, StateResultMatchedByClientAndRequestId) {
 TEST_F(ClientRequests, OnlyANotHostedAnswerIsReturnedAtTheDeadline) {
   FakeService service(
       domain_,
-      [](const isa_v1_StateCommand& c) {
+      [](const isa_v2_StateCommand& c) {
         return std::vector{
-            state_result(c, c.client_id, c.request_id, isa_v1_RESULT_REJECTED_UNKNOWN_ACTUATOR)};
+            state_result(c, c.client_id, c.request_id, isa_v2_RESULT_REJECTED_UNKNOWN_ACTUATOR)};
       },
       nullptr, nullptr);
   service.publish_status(kActuator);
   isa::client::Client client(domain_);
   const isa::client::StateCommandResult r =
-      client.command(kActuator, isa_v1_STATE_COMMAND_ENABLE, 300ms);
-  EXPECT_EQ(r.code, isa_v1_RESULT_REJECTED_UNKNOWN_ACTUATOR);
+      client.command(kActuator, isa_v2_STATE_COMMAND_ENABLE, 300ms);
+  EXPECT_EQ(r.code, isa_v2_RESULT_REJECTED_UNKNOWN_ACTUATOR);
 }
 
 TEST_F(ClientRequests, UnknownActuatorIsNamed) {
   FakeService service(
       domain_,
-      [](const isa_v1_StateCommand& c) {
-        return std::vector{state_result(c, c.client_id, c.request_id, isa_v1_RESULT_ACCEPTED)};
+      [](const isa_v2_StateCommand& c) {
+        return std::vector{state_result(c, c.client_id, c.request_id, isa_v2_RESULT_ACCEPTED)};
       },
       nullptr, nullptr);
   service.publish_status(kActuator);
   isa::client::Client client(domain_);
   ASSERT_TRUE(client.wait_for_status(kActuator, 5s).has_value());
   try {
-    client.command(7, isa_v1_STATE_COMMAND_ENABLE, 300ms);
+    client.command(7, isa_v2_STATE_COMMAND_ENABLE, 300ms);
     FAIL() << "no UnknownActuatorError";
   } catch (const isa::client::UnknownActuatorError& e) {
     EXPECT_EQ(e.actuator_id(), 7u);
@@ -102,12 +102,12 @@ TEST_F(ClientRequests, UnknownActuatorIsNamed) {
 TEST_F(ClientRequests, SilentServiceTimesOut) {
   // Reads state commands but never answers; publishes Status, so the actuator is known.
   FakeService service(
-      domain_, [](const isa_v1_StateCommand&) { return std::vector<isa_v1_StateCommandResult>{}; },
+      domain_, [](const isa_v2_StateCommand&) { return std::vector<isa_v2_StateCommandResult>{}; },
       nullptr, nullptr);
   service.publish_status(kActuator);
   isa::client::Client client(domain_);
   try {
-    client.command(kActuator, isa_v1_STATE_COMMAND_ENABLE, 300ms);
+    client.command(kActuator, isa_v2_STATE_COMMAND_ENABLE, 300ms);
     FAIL() << "no TimeoutError";
   } catch (const isa::client::TimeoutError& e) {
     EXPECT_NE(std::string(e.what()).find("no answer"), std::string::npos) << e.what();
@@ -119,28 +119,28 @@ TEST_F(ClientRequests, NoServiceForTheTopicTimesOut) {
   service.publish_status(kActuator);
   isa::client::Client client(domain_);
   try {
-    client.command(kActuator, isa_v1_STATE_COMMAND_ENABLE, 300ms);
+    client.command(kActuator, isa_v2_STATE_COMMAND_ENABLE, 300ms);
     FAIL() << "no TimeoutError";
   } catch (const isa::client::TimeoutError& e) {
-    EXPECT_NE(std::string(e.what()).find("isa/v1/state_command"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("isa/v2/state_command"), std::string::npos) << e.what();
   }
 }
 
 TEST_F(ClientRequests, MotionAcceptedThenCompletedWithSweepPoints) {
   FakeService service(
       domain_, nullptr,
-      [](const isa_v1_MotionCommand& c) {
+      [](const isa_v2_MotionCommand& c) {
         MotionAnswer done{c.request_id,
-                          isa_v1_RESULT_COMPLETED,
+                          isa_v2_RESULT_COMPLETED,
                           {{2.0, 1.0, -0.1}, {20.0, 0.9, -0.8}, {80.0, 0.5, -2.0}}};
-        return std::vector{MotionAnswer{c.request_id, isa_v1_RESULT_ACCEPTED, {}}, done};
+        return std::vector{MotionAnswer{c.request_id, isa_v2_RESULT_ACCEPTED, {}}, done};
       },
       nullptr);
   service.publish_status(kActuator);
   isa::client::Client client(domain_);
   const isa::client::MotionResult r =
       client.run_motion(kActuator, isa::client::sweep(0.05, 0.001, 2.0, 80.0, 3), 5s, 5s);
-  EXPECT_EQ(r.code, isa_v1_RESULT_COMPLETED) << r.reason;
+  EXPECT_EQ(r.code, isa_v2_RESULT_COMPLETED) << r.reason;
   ASSERT_EQ(r.sweep.size(), 3u);
   EXPECT_DOUBLE_EQ(r.sweep[1].frequency_Hz, 20.0);
   EXPECT_DOUBLE_EQ(r.sweep[1].gain, 0.9);
@@ -152,14 +152,14 @@ TEST_F(ClientRequests, StopDoesNotSwallowTheEndOfTheMotionItStops) {
   std::atomic<std::uint64_t> sine_request{0};
   FakeService service(
       domain_, nullptr,
-      [&](const isa_v1_MotionCommand& c) {
-        if (c.kind == isa_v1_MOTION_SINE) {
+      [&](const isa_v2_MotionCommand& c) {
+        if (c.kind == isa_v2_MOTION_SINE) {
           sine_request = c.request_id;
-          return std::vector{MotionAnswer{c.request_id, isa_v1_RESULT_ACCEPTED, {}}};
+          return std::vector{MotionAnswer{c.request_id, isa_v2_RESULT_ACCEPTED, {}}};
         }
-        return std::vector{MotionAnswer{sine_request, isa_v1_RESULT_ABORTED, {}},
-                           MotionAnswer{c.request_id, isa_v1_RESULT_ACCEPTED, {}},
-                           MotionAnswer{c.request_id, isa_v1_RESULT_COMPLETED, {}}};
+        return std::vector{MotionAnswer{sine_request, isa_v2_RESULT_ABORTED, {}},
+                           MotionAnswer{c.request_id, isa_v2_RESULT_ACCEPTED, {}},
+                           MotionAnswer{c.request_id, isa_v2_RESULT_COMPLETED, {}}};
       },
       nullptr);
   service.publish_status(kActuator);
@@ -169,22 +169,22 @@ TEST_F(ClientRequests, StopDoesNotSwallowTheEndOfTheMotionItStops) {
   ASSERT_TRUE(sine.accepted());
   EXPECT_FALSE(client.poll_motion(sine));
   const isa::client::MotionResult stop = client.run_motion(kActuator, isa::client::stop(), 5s, 5s);
-  EXPECT_EQ(stop.code, isa_v1_RESULT_COMPLETED);
-  EXPECT_EQ(client.wait_motion(sine, 1s).code, isa_v1_RESULT_ABORTED);
+  EXPECT_EQ(stop.code, isa_v2_RESULT_COMPLETED);
+  EXPECT_EQ(client.wait_motion(sine, 1s).code, isa_v2_RESULT_ABORTED);
 }
 
 TEST_F(ClientRequests, ClaimAcceptedAndRejectedWithTheOwnersName) {
   std::atomic<std::uint64_t> owner{0};
-  FakeService service(domain_, nullptr, nullptr, [&](const isa_v1_OwnershipRequest& request) {
-    isa_v1_OwnershipStatus s{};
+  FakeService service(domain_, nullptr, nullptr, [&](const isa_v2_OwnershipRequest& request) {
+    isa_v2_OwnershipStatus s{};
     s.actuator_id = request.actuator_id;
     s.last_client_id = request.client_id;
     s.last_request_id = request.request_id;
     if (owner == 0 || owner == request.client_id) {
       owner = request.client_id;
-      s.last_code = isa_v1_RESULT_ACCEPTED;
+      s.last_code = isa_v2_RESULT_ACCEPTED;
     } else {
-      s.last_code = isa_v1_RESULT_REJECTED_NOT_OWNER;
+      s.last_code = isa_v2_RESULT_REJECTED_NOT_OWNER;
       std::snprintf(s.last_reason, sizeof s.last_reason, "owned by first");
     }
     s.owner_client_id = owner;
@@ -195,13 +195,13 @@ TEST_F(ClientRequests, ClaimAcceptedAndRejectedWithTheOwnersName) {
   isa::client::Client first(domain_, "first");
   isa::client::Client second(domain_, "second");
   const isa::client::OwnershipResult claimed = first.claim(kActuator, 5s);
-  EXPECT_EQ(claimed.code, isa_v1_RESULT_ACCEPTED);
+  EXPECT_EQ(claimed.code, isa_v2_RESULT_ACCEPTED);
   EXPECT_EQ(claimed.owner_client_id, first.client_id());
   const isa::client::OwnershipResult refused = second.claim(kActuator, 5s);
-  EXPECT_EQ(refused.code, isa_v1_RESULT_REJECTED_NOT_OWNER);
+  EXPECT_EQ(refused.code, isa_v2_RESULT_REJECTED_NOT_OWNER);
   EXPECT_EQ(refused.reason, "owned by first");
   EXPECT_EQ(refused.owner_client_id, first.client_id());
-  EXPECT_EQ(first.claim(kActuator, 5s).code, isa_v1_RESULT_ACCEPTED);  // idempotent
+  EXPECT_EQ(first.claim(kActuator, 5s).code, isa_v2_RESULT_ACCEPTED);  // idempotent
 }
 
 }  // namespace

@@ -27,8 +27,8 @@ dds_domainid_t ClientStreams::domain_ = 0;
 
 TEST_F(ClientStreams, SetpointsNumberedAndStampedWithoutAllocating) {
   isa::idl::Participant service(domain_);
-  isa::idl::Topic<isa_v1_Setpoint> topic(service);
-  isa::idl::Reader<isa_v1_Setpoint> reader(service, topic, 64);
+  isa::idl::Topic<isa_v2_Setpoint> topic(service);
+  isa::idl::Reader<isa_v2_Setpoint> reader(service, topic, 64);
   isa::client::Client client(domain_);
   isa::client::SetpointStream stream(client, 3);
   ASSERT_TRUE(stream.wait_for_service(5s));
@@ -45,13 +45,13 @@ TEST_F(ClientStreams, SetpointsNumberedAndStampedWithoutAllocating) {
   EXPECT_EQ(allocations.allocations(), 0);
   EXPECT_EQ(stream.last_sequence_number(), static_cast<std::uint64_t>(kCount));
 
-  std::vector<isa_v1_Setpoint> received;
+  std::vector<isa_v2_Setpoint> received;
   const auto deadline = std::chrono::steady_clock::now() + 5s;
   while (received.size() < kCount && std::chrono::steady_clock::now() < deadline) {
     isa::idl::test::wait_for_data(service, reader.handle(), DDS_MSECS(100));
     reader.take();
     reader.for_each_valid(
-        [&](const isa_v1_Setpoint& s, const dds_sample_info_t&) { received.push_back(s); });
+        [&](const isa_v2_Setpoint& s, const dds_sample_info_t&) { received.push_back(s); });
   }
   ASSERT_EQ(received.size(), static_cast<std::size_t>(kCount));  // loopback, in process
   for (int i = 0; i < kCount; ++i) {
@@ -65,8 +65,8 @@ TEST_F(ClientStreams, SetpointsNumberedAndStampedWithoutAllocating) {
 
 TEST_F(ClientStreams, TelemetrySelectsActuatorsAndTakesWithoutAllocating) {
   isa::idl::Participant service(domain_);
-  isa::idl::Topic<isa_v1_Telemetry> topic(service);
-  isa::idl::Writer<isa_v1_Telemetry> writer(service, topic);
+  isa::idl::Topic<isa_v2_Telemetry> topic(service);
+  isa::idl::Writer<isa_v2_Telemetry> writer(service, topic);
   isa::client::Client client(domain_);
   isa::client::TelemetrySubscription only_two(client, {2});
   isa::client::TelemetrySubscription all(client);
@@ -77,14 +77,14 @@ TEST_F(ClientStreams, TelemetrySelectsActuatorsAndTakesWithoutAllocating) {
   constexpr std::uint64_t kPerActuator = 10;  // within keep-last 32
   for (std::uint64_t seq = 1; seq <= kPerActuator; ++seq) {
     for (std::uint32_t id : {1u, 2u, 3u}) {
-      isa_v1_Telemetry t{};
+      isa_v2_Telemetry t{};
       t.actuator_id = id;
       t.sequence_number = seq;
       ASSERT_GE(writer.write(t), 0);
     }
   }
 
-  std::vector<isa_v1_Telemetry> two, every;
+  std::vector<isa_v2_Telemetry> two, every;
   const auto deadline = std::chrono::steady_clock::now() + 5s;
   while ((two.size() < kPerActuator || every.size() < 3 * kPerActuator) &&
          std::chrono::steady_clock::now() < deadline) {

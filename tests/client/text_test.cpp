@@ -13,46 +13,46 @@ using isa::client::to_text;
 
 TEST(ClientText, EveryResultCodeHasItsOwnName) {
   std::set<std::string> names;
-  for (int c = isa_v1_RESULT_ACCEPTED; c <= isa_v1_RESULT_ABORTED; ++c)
-    names.insert(to_text(static_cast<isa_v1_ResultCode>(c)));
+  for (int c = isa_v2_RESULT_ACCEPTED; c <= isa_v2_RESULT_ABORTED; ++c)
+    names.insert(to_text(static_cast<isa_v2_ResultCode>(c)));
   EXPECT_EQ(names.size(), 9u);
-  EXPECT_EQ(to_text(isa_v1_RESULT_REJECTED_NOT_OWNER), "rejected_not_owner");
-  EXPECT_EQ(to_text(isa_v1_RESULT_ABORTED), "aborted");
-  EXPECT_EQ(to_text(static_cast<isa_v1_ResultCode>(9)), "unknown(9)");
+  EXPECT_EQ(to_text(isa_v2_RESULT_REJECTED_NOT_OWNER), "rejected_not_owner");
+  EXPECT_EQ(to_text(isa_v2_RESULT_ABORTED), "aborted");
+  EXPECT_EQ(to_text(static_cast<isa_v2_ResultCode>(9)), "unknown(9)");
 }
 
 TEST(ClientText, StatesAndOutOfRangeValues) {
-  EXPECT_EQ(to_text(isa_v1_STATE_INIT), "init");
-  EXPECT_EQ(to_text(isa_v1_STATE_ACTIVE), "active");
-  EXPECT_EQ(to_text(isa_v1_STATE_FAULT), "fault");
-  EXPECT_EQ(to_text(static_cast<isa_v1_ActuatorState>(-1)), "unknown(-1)");
-  EXPECT_EQ(to_text(static_cast<isa_v1_ActuatorState>(6)), "unknown(6)");
+  EXPECT_EQ(to_text(isa_v2_STATE_INIT), "init");
+  EXPECT_EQ(to_text(isa_v2_STATE_ACTIVE), "active");
+  EXPECT_EQ(to_text(isa_v2_STATE_FAULT), "fault");
+  EXPECT_EQ(to_text(static_cast<isa_v2_ActuatorState>(-1)), "unknown(-1)");
+  EXPECT_EQ(to_text(static_cast<isa_v2_ActuatorState>(6)), "unknown(6)");
 }
 
 TEST(ClientText, StateCommandsReadBack) {
-  for (int c = isa_v1_STATE_COMMAND_ENABLE; c <= isa_v1_STATE_COMMAND_RESET; ++c) {
-    const auto command = static_cast<isa_v1_StateCommandKind>(c);
+  for (int c = isa_v2_STATE_COMMAND_ENABLE; c <= isa_v2_STATE_COMMAND_RESET; ++c) {
+    const auto command = static_cast<isa_v2_StateCommandKind>(c);
     EXPECT_EQ(isa::client::parse_state_command(to_text(command)), command) << to_text(command);
   }
-  EXPECT_EQ(to_text(isa_v1_STATE_COMMAND_QUICK_STOP), "quick-stop");
+  EXPECT_EQ(to_text(isa_v2_STATE_COMMAND_QUICK_STOP), "quick-stop");
   EXPECT_FALSE(isa::client::parse_state_command("Enable").has_value());
   EXPECT_FALSE(isa::client::parse_state_command("").has_value());
 }
 
 TEST(ClientText, TuningNamesReadBack) {
-  EXPECT_EQ(isa::client::parse_controller_kind("linear"), isa_v1_CONTROLLER_LINEAR);
-  EXPECT_EQ(isa::client::parse_controller_kind(to_text(isa_v1_CONTROLLER_SLIDING_MODE)),
-            isa_v1_CONTROLLER_SLIDING_MODE);
-  EXPECT_EQ(isa::client::parse_demand_source(to_text(isa_v1_DEMAND_CONSTRAINED_TRAJECTORY)),
-            isa_v1_DEMAND_CONSTRAINED_TRAJECTORY);
+  EXPECT_EQ(isa::client::parse_controller_kind("linear"), isa_v2_CONTROLLER_LINEAR);
+  EXPECT_EQ(isa::client::parse_controller_kind(to_text(isa_v2_CONTROLLER_SLIDING_MODE)),
+            isa_v2_CONTROLLER_SLIDING_MODE);
+  EXPECT_EQ(isa::client::parse_demand_source(to_text(isa_v2_DEMAND_CONSTRAINED_TRAJECTORY)),
+            isa_v2_DEMAND_CONSTRAINED_TRAJECTORY);
   EXPECT_FALSE(isa::client::parse_demand_source("trajectory").has_value());
 }
 
 TEST(ClientText, FaultBits) {
   EXPECT_EQ(isa::client::fault_text(0), "none");
-  EXPECT_EQ(isa::client::fault_text(isa_v1_FAULT_FOLLOWING_ERROR | isa_v1_FAULT_RT_OVERRUN),
+  EXPECT_EQ(isa::client::fault_text(isa_v2_FAULT_FOLLOWING_ERROR | isa_v2_FAULT_RT_OVERRUN),
             "following_error|rt_overrun");
-  EXPECT_EQ(isa::client::fault_text(isa_v1_FAULT_SPOOL_SENSOR | 0x10000u), "spool_sensor|0x10000");
+  EXPECT_EQ(isa::client::fault_text(isa_v2_FAULT_SPOOL_SENSOR | 0x10000u), "spool_sensor|0x10000");
 }
 
 TEST(ClientText, BoundedStringsAreCutAtTheirEnd) {

@@ -12,19 +12,19 @@ constexpr std::uint64_t kAliceInstance = 1001, kBobInstance = 1002;
 
 TEST(CommandGate, OneOwnerAtATimeAndTheOthersAreToldWho) {
   CommandGate gate;
-  EXPECT_EQ(gate.admit(kAlice, RequestTopic::kState, 1).code, isa_v1_RESULT_REJECTED_NOT_OWNER);
+  EXPECT_EQ(gate.admit(kAlice, RequestTopic::kState, 1).code, isa_v2_RESULT_REJECTED_NOT_OWNER);
   EXPECT_TRUE(gate.claim(kAlice, "alice@host", kAliceInstance).accepted());
   EXPECT_TRUE(gate.claim(kAlice, "alice@host", kAliceInstance).accepted());  // idempotent
   const Verdict refused = gate.claim(kBob, "bob", kBobInstance);
-  EXPECT_EQ(refused.code, isa_v1_RESULT_REJECTED_NOT_OWNER);
+  EXPECT_EQ(refused.code, isa_v2_RESULT_REJECTED_NOT_OWNER);
   EXPECT_NE(refused.reason.find("alice@host"), std::string::npos) << refused.reason;
   EXPECT_EQ(gate.owner(), kAlice);
-  EXPECT_EQ(gate.admit(kBob, RequestTopic::kState, 1).code, isa_v1_RESULT_REJECTED_NOT_OWNER);
-  EXPECT_EQ(gate.release(kBob).code, isa_v1_RESULT_REJECTED_NOT_OWNER);
+  EXPECT_EQ(gate.admit(kBob, RequestTopic::kState, 1).code, isa_v2_RESULT_REJECTED_NOT_OWNER);
+  EXPECT_EQ(gate.release(kBob).code, isa_v2_RESULT_REJECTED_NOT_OWNER);
   EXPECT_TRUE(gate.release(kAlice).accepted());
   EXPECT_EQ(gate.owner(), 0u);
   EXPECT_TRUE(gate.claim(kBob, "bob", kBobInstance).accepted());
-  EXPECT_EQ(gate.claim(0, "nobody", 7).code, isa_v1_RESULT_REJECTED_INVALID);
+  EXPECT_EQ(gate.claim(0, "nobody", 7).code, isa_v2_RESULT_REJECTED_INVALID);
 }
 
 TEST(CommandGate, LosingTheOwnersInstanceFreesIt) {
@@ -42,9 +42,9 @@ TEST(CommandGate, RequestIdsMustIncreasePerTopicAndStartAfreshForANewOwner) {
   ASSERT_TRUE(gate.claim(kAlice, "alice", kAliceInstance).accepted());
   EXPECT_TRUE(gate.admit(kAlice, RequestTopic::kState, 5).accepted());
   const Verdict repeated = gate.admit(kAlice, RequestTopic::kState, 5);
-  EXPECT_EQ(repeated.code, isa_v1_RESULT_REJECTED_DUPLICATE);
+  EXPECT_EQ(repeated.code, isa_v2_RESULT_REJECTED_DUPLICATE);
   EXPECT_NE(repeated.reason.find("request_id = 5"), std::string::npos) << repeated.reason;
-  EXPECT_EQ(gate.admit(kAlice, RequestTopic::kState, 4).code, isa_v1_RESULT_REJECTED_DUPLICATE);
+  EXPECT_EQ(gate.admit(kAlice, RequestTopic::kState, 4).code, isa_v2_RESULT_REJECTED_DUPLICATE);
   EXPECT_TRUE(gate.admit(kAlice, RequestTopic::kMotion, 5).accepted());  // its own sequence
   EXPECT_TRUE(gate.admit(kAlice, RequestTopic::kState, 6).accepted());
   ASSERT_TRUE(gate.release(kAlice).accepted());

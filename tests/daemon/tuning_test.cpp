@@ -15,29 +15,29 @@ class Tuning : public ::testing::Test {
  protected:
   Tuning() : model_(plant::default_plant_params()) {
     current_.linear_design = control::design_linear_controller(model_, current_.linear);
-    request_.controller_kind = isa_v1_CONTROLLER_SLIDING_MODE;
-    request_.demand_source = isa_v1_DEMAND_CONSTRAINED_TRAJECTORY;
+    request_.controller_kind = isa_v2_CONTROLLER_SLIDING_MODE;
+    request_.demand_source = isa_v2_DEMAND_CONSTRAINED_TRAJECTORY;
   }
   control::NominalModel model_;
   ActiveTuning current_;
-  isa_v1_TuningRequest request_{};
+  isa_v2_TuningRequest request_{};
 };
 
 TEST_F(Tuning, OutOfRangeGainsAreRejectedNamingTheField) {
   request_.has_smc = true;
-  request_.smc = {2000.0, 500.0, 0.5, 0.32};
+  request_.smc = {2000.0, 500.0, 0.5, 0.32, isa_v2_INVERSION_PIECEWISE};
   const TuningDecision d = decide_tuning(request_, current_, service::State::kActive, model_);
-  EXPECT_EQ(d.verdict.code, isa_v1_RESULT_REJECTED_INVALID);
+  EXPECT_EQ(d.verdict.code, isa_v2_RESULT_REJECTED_INVALID);
   EXPECT_NE(d.verdict.reason.find("lambda_rad_s = 2000"), std::string::npos) << d.verdict.reason;
   EXPECT_NE(d.verdict.reason.find("gain_bound = 0.5"), std::string::npos) << d.verdict.reason;
 }
 
 TEST_F(Tuning, ControllerSwitchOnlyInDisabledOrHold) {
-  request_.controller_kind = isa_v1_CONTROLLER_LINEAR;
+  request_.controller_kind = isa_v2_CONTROLLER_LINEAR;
   for (service::State s :
        {service::State::kActive, service::State::kStopping, service::State::kFault}) {
     EXPECT_EQ(decide_tuning(request_, current_, s, model_).verdict.code,
-              isa_v1_RESULT_REJECTED_STATE)
+              isa_v2_RESULT_REJECTED_STATE)
         << service::to_string(s);
   }
   for (service::State s : {service::State::kDisabled, service::State::kHold}) {
@@ -50,7 +50,7 @@ TEST_F(Tuning, ControllerSwitchOnlyInDisabledOrHold) {
 TEST_F(Tuning, AcceptedLinearTuningCarriesItsDesignAndKeepsTheRest) {
   request_.has_linear = true;
   request_.linear = {0.5, 50.0 * M_PI / 180.0, false};
-  request_.demand_source = isa_v1_DEMAND_LINEAR_FILTER;
+  request_.demand_source = isa_v2_DEMAND_LINEAR_FILTER;
   const TuningDecision d = decide_tuning(request_, current_, service::State::kActive, model_);
   ASSERT_TRUE(d.verdict.accepted()) << d.verdict.reason;
   const control::LinearDesign expected = control::design_linear_controller(model_, d.tuning.linear);
@@ -61,9 +61,9 @@ TEST_F(Tuning, AcceptedLinearTuningCarriesItsDesignAndKeepsTheRest) {
 }
 
 TEST_F(Tuning, EnumerationsOutOfRangeAreRejected) {
-  request_.demand_source = static_cast<isa_v1_DemandSource>(7);
+  request_.demand_source = static_cast<isa_v2_DemandSource>(7);
   const TuningDecision d = decide_tuning(request_, current_, service::State::kHold, model_);
-  EXPECT_EQ(d.verdict.code, isa_v1_RESULT_REJECTED_INVALID);
+  EXPECT_EQ(d.verdict.code, isa_v2_RESULT_REJECTED_INVALID);
   EXPECT_NE(d.verdict.reason.find("demand_source = 7"), std::string::npos) << d.verdict.reason;
 }
 

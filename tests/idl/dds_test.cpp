@@ -27,8 +27,8 @@ class IdlDds : public ::testing::Test {
 };
 dds_domainid_t IdlDds::domain_ = 0;
 
-isa_v1_Telemetry make_telemetry() {
-  isa_v1_Telemetry t{};
+isa_v2_Telemetry make_telemetry() {
+  isa_v2_Telemetry t{};
   t.actuator_id = 7;
   t.sequence_number = 123456789012ull;
   t.sample_time_ns = -42;  // any value on the service's time base
@@ -42,7 +42,7 @@ isa_v1_Telemetry make_telemetry() {
   t.chamber_pressure_1_Pa = 120e5;
   t.chamber_pressure_2_Pa = 80e5;
   t.motor_current_A = 0.35;
-  t.sensor_saturation = isa_v1_SATURATED_FORCE | isa_v1_SATURATED_MOTOR_CURRENT;
+  t.sensor_saturation = isa_v2_SATURATED_FORCE | isa_v2_SATURATED_MOTOR_CURRENT;
   t.estimated_position_m = 0.0124;
   t.estimated_velocity_m_s = 0.1;
   t.estimated_acceleration_m_s2 = -3.0;
@@ -51,7 +51,7 @@ isa_v1_Telemetry make_telemetry() {
   t.demand_velocity_m_s = 0.2;
   t.demand_acceleration_m_s2 = 4.0;
   t.demand_jerk_m_s3 = 500.0;
-  t.controller_kind = isa_v1_CONTROLLER_LINEAR;
+  t.controller_kind = isa_v2_CONTROLLER_LINEAR;
   t.spool_command_m = 2e-4;
   t.transfer_offset_m = -1e-6;
   t.surface_m_s2 = 12.5;
@@ -59,13 +59,13 @@ isa_v1_Telemetry make_telemetry() {
   t.switching_gain_m_s3 = 800.0;
   t.equivalent_control_m_s3 = -60.0;
   t.inversion_region = 4;
-  t.state = isa_v1_STATE_STOPPING;
-  t.active_faults = isa_v1_FAULT_FOLLOWING_ERROR;
-  t.limit_flags = isa_v1_LIMIT_SPOOL_SATURATED | isa_v1_LIMIT_SOFT_STROKE;
+  t.state = isa_v2_STATE_STOPPING;
+  t.active_faults = isa_v2_FAULT_FOLLOWING_ERROR;
+  t.limit_flags = isa_v2_LIMIT_SPOOL_SATURATED | isa_v2_LIMIT_SOFT_STROKE;
   return t;
 }
 
-void expect_equal(const isa_v1_Telemetry& a, const isa_v1_Telemetry& b) {
+void expect_equal(const isa_v2_Telemetry& a, const isa_v2_Telemetry& b) {
 #define ISA_EXPECT_FIELD(f) EXPECT_EQ(a.f, b.f) << #f
   ISA_EXPECT_FIELD(actuator_id);
   ISA_EXPECT_FIELD(sequence_number);
@@ -106,15 +106,15 @@ void expect_equal(const isa_v1_Telemetry& a, const isa_v1_Telemetry& b) {
 TEST_F(IdlDds, TelemetryRoundTripBetweenTwoParticipants) {
   Participant service(domain_);
   Participant client(domain_);
-  Topic<isa_v1_Telemetry> service_topic(service);
-  Topic<isa_v1_Telemetry> client_topic(client);
-  Writer<isa_v1_Telemetry> writer(service, service_topic);
-  Reader<isa_v1_Telemetry> reader(client, client_topic, 8);
+  Topic<isa_v2_Telemetry> service_topic(service);
+  Topic<isa_v2_Telemetry> client_topic(client);
+  Writer<isa_v2_Telemetry> writer(service, service_topic);
+  Reader<isa_v2_Telemetry> reader(client, client_topic, 8);
 
   ASSERT_TRUE(writer.wait_for_readers(1, kTimeout_ns));
   ASSERT_TRUE(reader.wait_for_writers(1, kTimeout_ns));
 
-  const isa_v1_Telemetry sent = make_telemetry();
+  const isa_v2_Telemetry sent = make_telemetry();
   ASSERT_EQ(writer.write(sent), DDS_RETCODE_OK);
   ASSERT_TRUE(test::wait_for_data(client, reader.handle(), kTimeout_ns));
   ASSERT_EQ(reader.take(), 1);
@@ -122,7 +122,7 @@ TEST_F(IdlDds, TelemetryRoundTripBetweenTwoParticipants) {
   expect_equal(reader.sample(0), sent);
 
   int valid = 0;
-  reader.for_each_valid([&](const isa_v1_Telemetry& t, const dds_sample_info_t&) {
+  reader.for_each_valid([&](const isa_v2_Telemetry& t, const dds_sample_info_t&) {
     EXPECT_EQ(t.actuator_id, 7u);
     ++valid;
   });
@@ -132,39 +132,39 @@ TEST_F(IdlDds, TelemetryRoundTripBetweenTwoParticipants) {
 
 TEST_F(IdlDds, StatusWrittenBeforeALateReaderJoinsIsReceived) {
   Participant service(domain_);
-  Topic<isa_v1_Status> service_topic(service);
-  Writer<isa_v1_Status> writer(service, service_topic);
+  Topic<isa_v2_Status> service_topic(service);
+  Writer<isa_v2_Status> writer(service, service_topic);
 
-  isa_v1_Status status{};
+  isa_v2_Status status{};
   status.actuator_id = 3;
   std::strcpy(status.actuator_name, "left-knee");
-  status.state = isa_v1_STATE_HOLD;
-  status.previous_state = isa_v1_STATE_DISABLED;
+  status.state = isa_v2_STATE_HOLD;
+  status.previous_state = isa_v2_STATE_DISABLED;
   std::strcpy(status.transition_reason, "enable command");
-  status.latched_faults = isa_v1_FAULT_SUPPLY_PRESSURE_LOSS;
+  status.latched_faults = isa_v2_FAULT_SUPPLY_PRESSURE_LOSS;
   status.smc.lambda_rad_s = 282.7;
   status.linear.dual_gain_compensation = true;
-  status.backend = isa_v1_BACKEND_SIMULATED;
+  status.backend = isa_v2_BACKEND_SIMULATED;
   status.loop.period_ns = 100'000;
   status.loop.late_cycles = 17;
   ASSERT_EQ(writer.write(status), DDS_RETCODE_OK);  // nobody listens yet
 
   Participant client(domain_);
-  Topic<isa_v1_Status> client_topic(client);
-  Reader<isa_v1_Status> reader(client, client_topic, 4);
+  Topic<isa_v2_Status> client_topic(client);
+  Reader<isa_v2_Status> reader(client, client_topic, 4);
   ASSERT_TRUE(test::wait_for_data(client, reader.handle(), kTimeout_ns));
   ASSERT_EQ(reader.take(), 1);
   ASSERT_TRUE(reader.valid(0));
-  const isa_v1_Status& got = reader.sample(0);
+  const isa_v2_Status& got = reader.sample(0);
   EXPECT_EQ(got.actuator_id, 3u);
   EXPECT_STREQ(got.actuator_name, "left-knee");
-  EXPECT_EQ(got.state, isa_v1_STATE_HOLD);
-  EXPECT_EQ(got.previous_state, isa_v1_STATE_DISABLED);
+  EXPECT_EQ(got.state, isa_v2_STATE_HOLD);
+  EXPECT_EQ(got.previous_state, isa_v2_STATE_DISABLED);
   EXPECT_STREQ(got.transition_reason, "enable command");
-  EXPECT_EQ(got.latched_faults, static_cast<uint32_t>(isa_v1_FAULT_SUPPLY_PRESSURE_LOSS));
+  EXPECT_EQ(got.latched_faults, static_cast<uint32_t>(isa_v2_FAULT_SUPPLY_PRESSURE_LOSS));
   EXPECT_EQ(got.smc.lambda_rad_s, 282.7);
   EXPECT_TRUE(got.linear.dual_gain_compensation);
-  EXPECT_EQ(got.backend, isa_v1_BACKEND_SIMULATED);
+  EXPECT_EQ(got.backend, isa_v2_BACKEND_SIMULATED);
   EXPECT_EQ(got.loop.period_ns, 100'000);
   EXPECT_EQ(got.loop.late_cycles, 17u);
 }
@@ -172,23 +172,23 @@ TEST_F(IdlDds, StatusWrittenBeforeALateReaderJoinsIsReceived) {
 TEST_F(IdlDds, BoundedSequenceRoundTripsAndAnOverlongOneIsRejected) {
   Participant service(domain_);
   Participant client(domain_);
-  Topic<isa_v1_MotionResult> service_topic(service);
-  Topic<isa_v1_MotionResult> client_topic(client);
-  Writer<isa_v1_MotionResult> writer(service, service_topic);
-  Reader<isa_v1_MotionResult> reader(client, client_topic, 4);
+  Topic<isa_v2_MotionResult> service_topic(service);
+  Topic<isa_v2_MotionResult> client_topic(client);
+  Writer<isa_v2_MotionResult> writer(service, service_topic);
+  Reader<isa_v2_MotionResult> reader(client, client_topic, 4);
   ASSERT_TRUE(writer.wait_for_readers(1, kTimeout_ns));
 
-  std::vector<isa_v1_SweepPoint> points(isa_v1_MAX_SWEEP_POINTS + 1);
+  std::vector<isa_v2_SweepPoint> points(isa_v2_MAX_SWEEP_POINTS + 1);
   for (std::size_t i = 0; i < points.size(); ++i) {
     points[i] = {1.0 + static_cast<double>(i), 1.0 / (1.0 + static_cast<double>(i)), -0.01 * i};
   }
-  isa_v1_MotionResult result{};
+  isa_v2_MotionResult result{};
   result.actuator_id = 1;
   result.request_id = 5;
-  result.code = isa_v1_RESULT_COMPLETED;
+  result.code = isa_v2_RESULT_COMPLETED;
   result.sweep._buffer = points.data();
-  result.sweep._length = isa_v1_MAX_SWEEP_POINTS + 1;
-  result.sweep._maximum = isa_v1_MAX_SWEEP_POINTS + 1;
+  result.sweep._length = isa_v2_MAX_SWEEP_POINTS + 1;
+  result.sweep._maximum = isa_v2_MAX_SWEEP_POINTS + 1;
   result.sweep._release = false;
   EXPECT_EQ(writer.write(result), DDS_RETCODE_BAD_PARAMETER);  // bound enforced, no throw
 
@@ -196,11 +196,11 @@ TEST_F(IdlDds, BoundedSequenceRoundTripsAndAnOverlongOneIsRejected) {
   ASSERT_EQ(writer.write(result), DDS_RETCODE_OK);
   ASSERT_TRUE(test::wait_for_data(client, reader.handle(), kTimeout_ns));
   ASSERT_EQ(reader.take(), 1);
-  const isa_v1_MotionResult& got = reader.sample(0);
+  const isa_v2_MotionResult& got = reader.sample(0);
   ASSERT_EQ(got.sweep._length, 3u);
   EXPECT_EQ(got.sweep._buffer[2].frequency_Hz, 3.0);
   EXPECT_EQ(got.sweep._buffer[2].phase_rad, -0.02);
-  EXPECT_EQ(got.code, isa_v1_RESULT_COMPLETED);
+  EXPECT_EQ(got.code, isa_v2_RESULT_COMPLETED);
 }
 
 TEST_F(IdlDds, GuardConditionWakesAWaitSetForShutdown) {
@@ -244,12 +244,12 @@ TEST_F(IdlDds, KilledWriterIsNoticedWithinTheLivelinessLease) {
     // The client: claims actuator 9 and then waits to be killed.
     close(ready[0]);
     Participant participant(domain_);
-    Topic<isa_v1_OwnershipRequest> topic(participant);
-    Writer<isa_v1_OwnershipRequest> writer(participant, topic);
-    isa_v1_OwnershipRequest claim{};
+    Topic<isa_v2_OwnershipRequest> topic(participant);
+    Writer<isa_v2_OwnershipRequest> writer(participant, topic);
+    isa_v2_OwnershipRequest claim{};
     claim.actuator_id = 9;
     claim.client_id = 0x1234;
-    claim.action = isa_v1_OWNERSHIP_CLAIM;
+    claim.action = isa_v2_OWNERSHIP_CLAIM;
     std::strcpy(claim.client_name, "killed-client");
     if (writer.write(claim) != DDS_RETCODE_OK) _exit(1);
     const char byte = 1;
@@ -262,8 +262,8 @@ TEST_F(IdlDds, KilledWriterIsNoticedWithinTheLivelinessLease) {
   close(ready[0]);
 
   Participant service(domain_);
-  Topic<isa_v1_OwnershipRequest> topic(service);
-  Reader<isa_v1_OwnershipRequest> reader(service, topic, 4);
+  Topic<isa_v2_OwnershipRequest> topic(service);
+  Reader<isa_v2_OwnershipRequest> reader(service, topic, 4);
   // Transient-local: the claim written before this reader existed arrives.
   ASSERT_TRUE(test::wait_for_data(service, reader.handle(), kTimeout_ns));
   ASSERT_EQ(reader.take(), 1);

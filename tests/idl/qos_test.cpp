@@ -12,8 +12,15 @@
 namespace isa::idl {
 namespace {
 
+// Every profile of both interface versions.
+std::vector<QosProfile> all_profiles() {
+  std::vector<QosProfile> all(kQosTable.begin(), kQosTable.end());
+  all.insert(all.end(), kQosTableV2.begin(), kQosTableV2.end());
+  return all;
+}
+
 TEST(IdlQos, ProfilesBecomeCycloneQos) {
-  for (const QosProfile& profile : kQosTable) {
+  for (const QosProfile& profile : all_profiles()) {
     SCOPED_TRACE(profile.name);
     const Qos qos = make_qos(profile);
     dds_reliability_kind_t reliability{};
@@ -54,12 +61,29 @@ TEST(IdlQos, TopicNamesCarryTheVersion) {
     EXPECT_EQ(std::string(profile.name).rfind("isa/v1/", 0), 0u) << profile.name;
     EXPECT_EQ(std::string(profile.type_name).rfind("isa::v1::", 0), 0u) << profile.name;
   }
+  for (const QosProfile& profile : kQosTableV2) {
+    EXPECT_EQ(std::string(profile.name).rfind("isa/v2/", 0), 0u) << profile.name;
+    EXPECT_EQ(std::string(profile.type_name).rfind("isa::v2::", 0), 0u) << profile.name;
+  }
+}
+
+// A v2 topic that succeeds a v1 one keeps its QoS (so a client moving to v2 sees no change).
+TEST(IdlQos, V2TopicsKeepTheirV1Qos) {
+  for (const QosProfile& v1 : kQosTable) {
+    const QosProfile& v2 = qos_profile(v1.topic, InterfaceVersion::kV2);
+    SCOPED_TRACE(v2.name);
+    EXPECT_EQ(std::string(v1.name).substr(7), std::string(v2.name).substr(7));
+    EXPECT_EQ(v1.reliability, v2.reliability);
+    EXPECT_EQ(v1.durability, v2.durability);
+    EXPECT_EQ(v1.history_depth, v2.history_depth);
+    EXPECT_EQ(v1.deadline_ns, v2.deadline_ns);
+    EXPECT_EQ(v1.max_instances, v2.max_instances);
+  }
 }
 
 template <class T>
 void expect_type_name_matches() {
-  EXPECT_EQ(std::string(TopicTraits<T>::descriptor()->m_typename),
-            qos_profile(TopicTraits<T>::kTopic).type_name);
+  EXPECT_EQ(std::string(TopicTraits<T>::descriptor()->m_typename), profile_of<T>().type_name);
 }
 
 template <class... T>
@@ -72,6 +96,11 @@ TEST(IdlQos, TableTypeNamesAreTheGeneratedOnes) {
                           isa_v1_MotionResult, isa_v1_TuningRequest, isa_v1_TuningResult,
                           isa_v1_StateCommand, isa_v1_StateCommandResult, isa_v1_OwnershipRequest,
                           isa_v1_OwnershipStatus, isa_v1_Status>();
+  expect_type_names_match<isa_v2_Telemetry, isa_v2_Setpoint, isa_v2_MotionCommand,
+                          isa_v2_MotionResult, isa_v2_TuningRequest, isa_v2_TuningResult,
+                          isa_v2_StateCommand, isa_v2_StateCommandResult, isa_v2_OwnershipRequest,
+                          isa_v2_OwnershipStatus, isa_v2_Status, isa_v2_AllStop,
+                          isa_v2_AllStopResult>();
 }
 
 std::vector<std::string> cells(const std::string& row) {
@@ -93,7 +122,8 @@ std::string deadline_text(std::int64_t deadline_ns) {
   return std::to_string(deadline_ns / 1'000'000) + " ms";
 }
 
-// Both READMEs show the table (the project's and idl/'s); both must say what the code does.
+// Both READMEs show the v2 table (the project's and idl/'s; the v1 topics of the same names
+// have the same QoS, checked above); both must say what the code does.
 class ReadmeQosTable : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(ReadmeQosTable, MatchesCode) {
@@ -108,13 +138,13 @@ TEST_P(ReadmeQosTable, MatchesCode) {
       rows[c.at(0)] = c;
     }
   }
-  ASSERT_EQ(rows.size(), kQosTable.size());
-  for (const QosProfile& profile : kQosTable) {
+  ASSERT_EQ(rows.size(), kQosTableV2.size());
+  for (const QosProfile& profile : kQosTableV2) {
     SCOPED_TRACE(profile.name);
     ASSERT_EQ(rows.count(profile.name), 1u);
     const auto& c = rows[profile.name];
     ASSERT_EQ(c.size(), 8u);
-    EXPECT_EQ("isa::v1::" + c[1], profile.type_name);
+    EXPECT_EQ("isa::v2::" + c[1], profile.type_name);
     EXPECT_EQ(c[3], profile.reliability == Reliability::kReliable ? "reliable" : "best-effort");
     EXPECT_EQ(c[4],
               profile.durability == Durability::kTransientLocal ? "transient-local" : "volatile");

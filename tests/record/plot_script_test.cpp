@@ -78,7 +78,7 @@ TEST(PlotScript, StepMetricsAndPlotsOfAKnownResponse) {
     // Steps: 50 -> 54 mm at 0.1 s, 54 -> 52 mm at 0.5 s; 1 s at 1 kHz.
     for (int k = 0; k < 1000; ++k) {
       const double t = k * 1e-3;
-      isa_v1_Telemetry sample = test::patterned_telemetry(1, static_cast<std::uint64_t>(k + 1));
+      isa_v2_Telemetry sample = test::patterned_telemetry(1, static_cast<std::uint64_t>(k + 1));
       sample.sample_time_ns = static_cast<std::int64_t>(k) * 1'000'000;
       sample.demand_position_m = k < 100 ? 0.050 : (k < 500 ? 0.054 : 0.052);
       sample.piston_position_m =

@@ -140,10 +140,10 @@ struct Publisher {
         telemetry_writer(participant, telemetry_topic) {}
 
   idl::Participant participant;
-  idl::Topic<isa_v1_Status> status_topic;
-  idl::Topic<isa_v1_Telemetry> telemetry_topic;
-  idl::Writer<isa_v1_Status> status_writer;
-  idl::Writer<isa_v1_Telemetry> telemetry_writer;
+  idl::Topic<isa_v2_Status> status_topic;
+  idl::Topic<isa_v2_Telemetry> telemetry_topic;
+  idl::Writer<isa_v2_Status> status_writer;
+  idl::Writer<isa_v2_Telemetry> telemetry_writer;
 };
 
 // The recorder test. The test skips a seeded set of sequence numbers; best-effort on

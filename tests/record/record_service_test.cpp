@@ -138,23 +138,23 @@ TEST_F(RecordService, RecordsAStepOfTheRealServiceWithItsProvenance) {
   ASSERT_GT(recorder_pid_, 0);
 
   idl::Participant participant(domain_);
-  idl::Topic<isa_v1_Status> status_topic(participant);
-  idl::Topic<isa_v1_Telemetry> telemetry_topic(participant);
-  idl::Topic<isa_v1_OwnershipRequest> claim_topic(participant);
-  idl::Topic<isa_v1_OwnershipStatus> owner_topic(participant);
-  idl::Topic<isa_v1_StateCommand> command_topic(participant);
-  idl::Topic<isa_v1_StateCommandResult> result_topic(participant);
-  idl::Topic<isa_v1_Setpoint> setpoint_topic(participant);
-  idl::Reader<isa_v1_Status> status_reader(participant, status_topic, 8);
-  idl::Reader<isa_v1_Telemetry> telemetry_reader(participant, telemetry_topic, 64);
-  idl::Reader<isa_v1_OwnershipStatus> owner_reader(participant, owner_topic, 8);
-  idl::Reader<isa_v1_StateCommandResult> result_reader(participant, result_topic, 8);
-  idl::Writer<isa_v1_OwnershipRequest> claim_writer(participant, claim_topic);
-  idl::Writer<isa_v1_StateCommand> command_writer(participant, command_topic);
-  idl::Writer<isa_v1_Setpoint> setpoint_writer(participant, setpoint_topic);
+  idl::Topic<isa_v2_Status> status_topic(participant);
+  idl::Topic<isa_v2_Telemetry> telemetry_topic(participant);
+  idl::Topic<isa_v2_OwnershipRequest> claim_topic(participant);
+  idl::Topic<isa_v2_OwnershipStatus> owner_topic(participant);
+  idl::Topic<isa_v2_StateCommand> command_topic(participant);
+  idl::Topic<isa_v2_StateCommandResult> result_topic(participant);
+  idl::Topic<isa_v2_Setpoint> setpoint_topic(participant);
+  idl::Reader<isa_v2_Status> status_reader(participant, status_topic, 8);
+  idl::Reader<isa_v2_Telemetry> telemetry_reader(participant, telemetry_topic, 64);
+  idl::Reader<isa_v2_OwnershipStatus> owner_reader(participant, owner_topic, 8);
+  idl::Reader<isa_v2_StateCommandResult> result_reader(participant, result_topic, 8);
+  idl::Writer<isa_v2_OwnershipRequest> claim_writer(participant, claim_topic);
+  idl::Writer<isa_v2_StateCommand> command_writer(participant, command_topic);
+  idl::Writer<isa_v2_Setpoint> setpoint_writer(participant, setpoint_topic);
 
-  ASSERT_TRUE(wait_for(status_reader, participant, 20s, [](const isa_v1_Status& s) {
-    return s.actuator_id == kActuator && s.state == isa_v1_STATE_DISABLED;
+  ASSERT_TRUE(wait_for(status_reader, participant, 20s, [](const isa_v2_Status& s) {
+    return s.actuator_id == kActuator && s.state == isa_v2_STATE_DISABLED;
   }));
   ASSERT_TRUE(claim_writer.wait_for_readers(1, DDS_SECS(10)));
   ASSERT_TRUE(command_writer.wait_for_readers(1, DDS_SECS(10)));
@@ -162,30 +162,30 @@ TEST_F(RecordService, RecordsAStepOfTheRealServiceWithItsProvenance) {
   ASSERT_TRUE(result_reader.wait_for_writers(1, DDS_SECS(10)));
 
   std::uint64_t request_id = 0;
-  isa_v1_OwnershipRequest claim{};
+  isa_v2_OwnershipRequest claim{};
   claim.actuator_id = kActuator;
   claim.client_id = kClientId;
   claim.request_id = ++request_id;
-  claim.action = isa_v1_OWNERSHIP_CLAIM;
+  claim.action = isa_v2_OWNERSHIP_CLAIM;
   std::snprintf(claim.client_name, sizeof claim.client_name, "record-test");
   ASSERT_GE(claim_writer.write(claim), 0);
-  ASSERT_TRUE(wait_for(owner_reader, participant, 10s, [](const isa_v1_OwnershipStatus& o) {
+  ASSERT_TRUE(wait_for(owner_reader, participant, 10s, [](const isa_v2_OwnershipStatus& o) {
     return o.owner_client_id == kClientId;
   }));
-  for (const isa_v1_StateCommandKind kind :
-       {isa_v1_STATE_COMMAND_ENABLE, isa_v1_STATE_COMMAND_ACTIVATE}) {
+  for (const isa_v2_StateCommandKind kind :
+       {isa_v2_STATE_COMMAND_ENABLE, isa_v2_STATE_COMMAND_ACTIVATE}) {
     const std::uint64_t id = ++request_id;
-    ASSERT_GE(command_writer.write(isa_v1_StateCommand{kActuator, kClientId, id, kind}), 0);
-    ASSERT_TRUE(wait_for(result_reader, participant, 10s, [&](const isa_v1_StateCommandResult& r) {
+    ASSERT_GE(command_writer.write(isa_v2_StateCommand{kActuator, kClientId, id, kind}), 0);
+    ASSERT_TRUE(wait_for(result_reader, participant, 10s, [&](const isa_v2_StateCommandResult& r) {
       if (r.client_id != kClientId || r.request_id != id) return false;
-      EXPECT_EQ(r.code, isa_v1_RESULT_ACCEPTED) << r.reason;
+      EXPECT_EQ(r.code, isa_v2_RESULT_ACCEPTED) << r.reason;
       return true;
     }));
   }
   double start_m = NAN;
-  ASSERT_TRUE(wait_for(telemetry_reader, participant, 10s, [&](const isa_v1_Telemetry& t) {
+  ASSERT_TRUE(wait_for(telemetry_reader, participant, 10s, [&](const isa_v2_Telemetry& t) {
     start_m = t.piston_position_m;
-    return t.state == isa_v1_STATE_ACTIVE;
+    return t.state == isa_v2_STATE_ACTIVE;
   }));
 
   // Hold the start for 0.3 s, then a 2 mm setpoint step (through the demand source) held for 0.7 s;
@@ -194,7 +194,7 @@ TEST_F(RecordService, RecordsAStepOfTheRealServiceWithItsProvenance) {
   std::uint64_t sequence = 0;
   auto next = Clock::now();
   for (int i = 0; i < 100; ++i) {
-    isa_v1_Setpoint setpoint{};
+    isa_v2_Setpoint setpoint{};
     setpoint.actuator_id = kActuator;
     setpoint.client_id = kClientId;
     setpoint.sequence_number = ++sequence;

@@ -145,10 +145,10 @@ TEST_F(RecorderTest, ProvenanceIsUnknownWhenStatusNeverComesAndANewFileStartsWhe
 TEST_F(RecorderTest, ATuningChangeStartsANewFileAStateChangeDoesNot) {
   Recorder recorder(options(), {});
   std::int64_t now = 0;
-  isa_v1_Status status = test_status(kActuator);
+  isa_v2_Status status = test_status(kActuator);
   recorder.on_status(status, now);
   feed(recorder, 1, 100, now);
-  status.state = isa_v1_STATE_ACTIVE;
+  status.state = isa_v2_STATE_ACTIVE;
   recorder.on_status(status, now);
   feed(recorder, 101, 100, now);
   status.smc.lambda_rad_s = 200.0;

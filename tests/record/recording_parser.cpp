@@ -90,9 +90,9 @@ ParsedRecording parse_recording(const std::string& path) {
   return parsed;
 }
 
-isa_v1_Telemetry patterned_telemetry(std::uint32_t actuator_id, std::uint64_t sequence_number) {
+isa_v2_Telemetry patterned_telemetry(std::uint32_t actuator_id, std::uint64_t sequence_number) {
   const double k = static_cast<double>(sequence_number);
-  isa_v1_Telemetry t{};
+  isa_v2_Telemetry t{};
   t.actuator_id = actuator_id;
   t.sequence_number = sequence_number;
   t.sample_time_ns = static_cast<std::int64_t>(sequence_number) * 1'000'000;
@@ -115,7 +115,7 @@ isa_v1_Telemetry patterned_telemetry(std::uint32_t actuator_id, std::uint64_t se
   t.demand_velocity_m_s = k / 29.0;
   t.demand_acceleration_m_s2 = k / 31.0;
   t.demand_jerk_m_s3 = k / 37.0;
-  t.controller_kind = static_cast<isa_v1_ControllerKind>(sequence_number % 2);
+  t.controller_kind = static_cast<isa_v2_ControllerKind>(sequence_number % 2);
   t.spool_command_m = 1e-5 / (k + 3.0);
   t.transfer_offset_m = 1e-6 / 3.0;
   t.surface_m_s2 = -k / 41.0;
@@ -123,14 +123,14 @@ isa_v1_Telemetry patterned_telemetry(std::uint32_t actuator_id, std::uint64_t se
   t.switching_gain_m_s3 = k / 47.0;
   t.equivalent_control_m_s3 = -k / 53.0;
   t.inversion_region = static_cast<std::uint8_t>(sequence_number % 7);
-  t.state = static_cast<isa_v1_ActuatorState>(sequence_number % 6);
+  t.state = static_cast<isa_v2_ActuatorState>(sequence_number % 6);
   t.active_faults = static_cast<std::uint32_t>(sequence_number % 2048);
   t.limit_flags = static_cast<std::uint32_t>(sequence_number % 8);
   return t;
 }
 
 std::vector<double> patterned_row(std::uint32_t actuator_id, std::uint64_t sequence_number) {
-  const isa_v1_Telemetry t = patterned_telemetry(actuator_id, sequence_number);
+  const isa_v2_Telemetry t = patterned_telemetry(actuator_id, sequence_number);
   return {static_cast<double>(t.actuator_id),
           static_cast<double>(t.sequence_number),
           static_cast<double>(t.sample_time_ns),
@@ -166,16 +166,16 @@ std::vector<double> patterned_row(std::uint32_t actuator_id, std::uint64_t seque
           static_cast<double>(t.limit_flags)};
 }
 
-isa_v1_Status test_status(std::uint32_t actuator_id) {
-  isa_v1_Status s{};
+isa_v2_Status test_status(std::uint32_t actuator_id) {
+  isa_v2_Status s{};
   s.actuator_id = actuator_id;
   copy_text(s.actuator_name, sizeof s.actuator_name, "left_knee");
-  s.state = isa_v1_STATE_DISABLED;
-  s.controller_kind = isa_v1_CONTROLLER_SLIDING_MODE;
-  s.demand_source = isa_v1_DEMAND_LINEAR_FILTER;
-  s.smc = {282.74333882308139, 500.0, 1.48, 0.32};
+  s.state = isa_v2_STATE_DISABLED;
+  s.controller_kind = isa_v2_CONTROLLER_SLIDING_MODE;
+  s.demand_source = isa_v2_DEMAND_LINEAR_FILTER;
+  s.smc = {282.74333882308139, 500.0, 1.48, 0.32, isa_v2_INVERSION_PIECEWISE};
   s.linear = {0.7, 1.0471975511965976, true};
-  s.backend = isa_v1_BACKEND_SIMULATED;
+  s.backend = isa_v2_BACKEND_SIMULATED;
   copy_text(s.service_version, sizeof s.service_version, "9.8.7");
   copy_text(s.git_revision, sizeof s.git_revision, "abc1234-dirty");
   copy_text(s.plant_parameter_file, sizeof s.plant_parameter_file, "/etc/isa/plant.yaml");

@@ -24,13 +24,13 @@ ParsedRecording parse_recording(const std::string& path);
 
 // Telemetry with every field set from `sequence_number` by a fixed pattern, so that a row can
 // be checked against the sample that was sent.
-isa_v1_Telemetry patterned_telemetry(std::uint32_t actuator_id, std::uint64_t sequence_number);
+isa_v2_Telemetry patterned_telemetry(std::uint32_t actuator_id, std::uint64_t sequence_number);
 
 // The row `patterned_telemetry(...)` should produce, cell by cell, as doubles.
 std::vector<double> patterned_row(std::uint32_t actuator_id, std::uint64_t sequence_number);
 
 // A Status with recognisable provenance and tuning.
-isa_v1_Status test_status(std::uint32_t actuator_id);
+isa_v2_Status test_status(std::uint32_t actuator_id);
 
 // Missing sequence numbers between consecutive rows (restarts ignored): lost and gaps.
 struct FileGaps {

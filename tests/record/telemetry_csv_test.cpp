@@ -96,7 +96,7 @@ TEST(TelemetryCsv, DoublesAndIntegersRoundTripBitForBit) {
     if (std::isfinite(value)) values.push_back(value);
   }
   for (const double value : values) {
-    isa_v1_Telemetry sample{};
+    isa_v2_Telemetry sample{};
     sample.force_N = value;
     sample.sequence_number = std::numeric_limits<std::uint64_t>::max();
     sample.sample_time_ns = std::numeric_limits<std::int64_t>::min();
@@ -115,7 +115,7 @@ TEST(TelemetryCsv, DoublesAndIntegersRoundTripBitForBit) {
 
 TEST(TelemetryCsv, FormattingARowAllocatesNothing) {
   RowBuilder builder;
-  const isa_v1_Telemetry sample = test::patterned_telemetry(1, 424242);
+  const isa_v2_Telemetry sample = test::patterned_telemetry(1, 424242);
   control::testing::AllocationCounter counter;
   std::size_t bytes = 0;
   for (int i = 0; i < 1000; ++i) bytes += format_row(sample, builder).size();

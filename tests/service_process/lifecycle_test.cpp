@@ -42,29 +42,29 @@ TEST_F(ServiceProcess, ClaimEnableActivateTrackSetpointAndStop) {
   start_service();
   TestClient client(domain_, kClientId, "lifecycle-test");
   ASSERT_TRUE(client.connect(20s));
-  ASSERT_TRUE(client.wait_status(20s, [](const isa_v1_Status& s) {
-    return s.state == isa_v1_STATE_DISABLED;
+  ASSERT_TRUE(client.wait_status(20s, [](const isa_v2_Status& s) {
+    return s.state == isa_v2_STATE_DISABLED;
   })) << "no DISABLED Status from isa-service";
 
   // Without command rights nothing is accepted.
-  auto r = client.command(isa_v1_STATE_COMMAND_ENABLE);
+  auto r = client.command(isa_v2_STATE_COMMAND_ENABLE);
   ASSERT_TRUE(r);
-  EXPECT_EQ(r->code, isa_v1_RESULT_REJECTED_NOT_OWNER) << r->reason;
+  EXPECT_EQ(r->code, isa_v2_RESULT_REJECTED_NOT_OWNER) << r->reason;
 
-  const auto claimed = client.ownership(isa_v1_OWNERSHIP_CLAIM);
+  const auto claimed = client.ownership(isa_v2_OWNERSHIP_CLAIM);
   ASSERT_TRUE(claimed);
   EXPECT_EQ(claimed->owner_client_id, kClientId) << claimed->last_reason;
-  r = client.command(isa_v1_STATE_COMMAND_ACTIVATE);
+  r = client.command(isa_v2_STATE_COMMAND_ACTIVATE);
   ASSERT_TRUE(r);
-  EXPECT_EQ(r->code, isa_v1_RESULT_REJECTED_STATE) << r->reason;  // enable first
-  r = client.command(isa_v1_STATE_COMMAND_ENABLE);
+  EXPECT_EQ(r->code, isa_v2_RESULT_REJECTED_STATE) << r->reason;  // enable first
+  r = client.command(isa_v2_STATE_COMMAND_ENABLE);
   ASSERT_TRUE(r);
-  EXPECT_EQ(r->state_after, isa_v1_STATE_HOLD) << r->reason;
-  r = client.command(isa_v1_STATE_COMMAND_ACTIVATE);
+  EXPECT_EQ(r->state_after, isa_v2_STATE_HOLD) << r->reason;
+  r = client.command(isa_v2_STATE_COMMAND_ACTIVATE);
   ASSERT_TRUE(r);
-  EXPECT_EQ(r->state_after, isa_v1_STATE_ACTIVE) << r->reason;
+  EXPECT_EQ(r->state_after, isa_v2_STATE_ACTIVE) << r->reason;
 
-  std::optional<isa_v1_Telemetry> t = client.next_telemetry(10s);
+  std::optional<isa_v2_Telemetry> t = client.next_telemetry(10s);
   ASSERT_TRUE(t);
   const double target_m = t->piston_position_m + 0.002;
   // The SMC's boundary layer with friction leaves a steady error of some tens of um (seen:
@@ -87,11 +87,11 @@ TEST_F(ServiceProcess, ClaimEnableActivateTrackSetpointAndStop) {
                          << (t ? t->piston_position_m : NAN) << " m, demand "
                          << (t ? t->demand_position_m : NAN) << " m";
 
-  r = client.command(isa_v1_STATE_COMMAND_HOLD);
+  r = client.command(isa_v2_STATE_COMMAND_HOLD);
   ASSERT_TRUE(r);
-  EXPECT_EQ(r->state_after, isa_v1_STATE_STOPPING) << r->reason;
-  EXPECT_TRUE(client.wait_status(10s, [](const isa_v1_Status& s) {
-    return s.state == isa_v1_STATE_HOLD && s.previous_state == isa_v1_STATE_STOPPING;
+  EXPECT_EQ(r->state_after, isa_v2_STATE_STOPPING) << r->reason;
+  EXPECT_TRUE(client.wait_status(10s, [](const isa_v2_Status& s) {
+    return s.state == isa_v2_STATE_HOLD && s.previous_state == isa_v2_STATE_STOPPING;
   })) << "no STOPPING -> HOLD";
 
   const std::optional<int> status = stop_service();
@@ -108,7 +108,7 @@ TEST_F(ServiceProcess, SigtermWhileMovingDeceleratesDisablesAndExitsZero) {
   TestClient client(domain_, kClientId, "sigterm-test");
   ASSERT_TRUE(client.connect(20s));
   ASSERT_TRUE(client.claim_and_activate());
-  const std::optional<isa_v1_Telemetry> t = client.next_telemetry(10s);
+  const std::optional<isa_v2_Telemetry> t = client.next_telemetry(10s);
   ASSERT_TRUE(t);
   client.send_setpoint(t->piston_position_m + 0.02);
   bool moving = false;
@@ -124,9 +124,9 @@ TEST_F(ServiceProcess, SigtermWhileMovingDeceleratesDisablesAndExitsZero) {
   EXPECT_EQ(WEXITSTATUS(*status), 0);
   // Status keeps the last sample per actuator: DISABLED, entered from HOLD (not ACTIVE).
   const auto last = client.wait_status(
-      2s, [&](const isa_v1_Status& s) { return s.state == isa_v1_STATE_DISABLED; });
+      2s, [&](const isa_v2_Status& s) { return s.state == isa_v2_STATE_DISABLED; });
   ASSERT_TRUE(last) << "no DISABLED Status before exit";
-  EXPECT_EQ(last->previous_state, isa_v1_STATE_HOLD);
+  EXPECT_EQ(last->previous_state, isa_v2_STATE_HOLD);
 }
 
 }  // namespace

@@ -23,30 +23,30 @@ TEST_F(ServiceProcess, SecondClientIsRefusedAndReleaseWhileActiveStops) {
   ASSERT_TRUE(other.connect(20s));
   ASSERT_TRUE(owner.claim_and_activate());
 
-  const auto refused = other.ownership(isa_v1_OWNERSHIP_CLAIM);
+  const auto refused = other.ownership(isa_v2_OWNERSHIP_CLAIM);
   ASSERT_TRUE(refused);
-  EXPECT_EQ(refused->last_code, isa_v1_RESULT_REJECTED_NOT_OWNER);
+  EXPECT_EQ(refused->last_code, isa_v2_RESULT_REJECTED_NOT_OWNER);
   EXPECT_EQ(refused->owner_client_id, kOwnerId);
   EXPECT_NE(std::strstr(refused->last_reason, "owner"), nullptr) << refused->last_reason;
-  const auto command = other.command(isa_v1_STATE_COMMAND_DISABLE);
+  const auto command = other.command(isa_v2_STATE_COMMAND_DISABLE);
   ASSERT_TRUE(command);
-  EXPECT_EQ(command->code, isa_v1_RESULT_REJECTED_NOT_OWNER) << command->reason;
-  EXPECT_EQ(command->state_after, isa_v1_STATE_ACTIVE);
-  const auto release = other.ownership(isa_v1_OWNERSHIP_RELEASE);
+  EXPECT_EQ(command->code, isa_v2_RESULT_REJECTED_NOT_OWNER) << command->reason;
+  EXPECT_EQ(command->state_after, isa_v2_STATE_ACTIVE);
+  const auto release = other.ownership(isa_v2_OWNERSHIP_RELEASE);
   ASSERT_TRUE(release);
-  EXPECT_EQ(release->last_code, isa_v1_RESULT_REJECTED_NOT_OWNER);
+  EXPECT_EQ(release->last_code, isa_v2_RESULT_REJECTED_NOT_OWNER);
   EXPECT_EQ(release->owner_client_id, kOwnerId);
 
   // The owner lets go while ACTIVE: the service stops the motion (STOPPING -> HOLD).
-  const auto released = owner.ownership(isa_v1_OWNERSHIP_RELEASE);
+  const auto released = owner.ownership(isa_v2_OWNERSHIP_RELEASE);
   ASSERT_TRUE(released);
-  EXPECT_EQ(released->last_code, isa_v1_RESULT_ACCEPTED) << released->last_reason;
+  EXPECT_EQ(released->last_code, isa_v2_RESULT_ACCEPTED) << released->last_reason;
   EXPECT_EQ(released->owner_client_id, 0u);
-  const auto hold = owner.wait_status(5s, [](const isa_v1_Status& s) {
-    return s.state == isa_v1_STATE_HOLD && s.owner_client_id == 0;
+  const auto hold = owner.wait_status(5s, [](const isa_v2_Status& s) {
+    return s.state == isa_v2_STATE_HOLD && s.owner_client_id == 0;
   });
   ASSERT_TRUE(hold) << "no HOLD after the owner released";
-  const auto granted = other.ownership(isa_v1_OWNERSHIP_CLAIM);
+  const auto granted = other.ownership(isa_v2_OWNERSHIP_CLAIM);
   ASSERT_TRUE(granted);
   EXPECT_EQ(granted->owner_client_id, kOtherId) << granted->last_reason;
 }
@@ -81,21 +81,21 @@ TEST_F(ServiceProcess, OwnersLeaseFreesTheActuatorWhenTheOwnerDies) {
 
   TestClient survivor(domain_, kOtherId, "survivor");
   ASSERT_TRUE(survivor.connect(20s));
-  const auto refused = survivor.ownership(isa_v1_OWNERSHIP_CLAIM);
+  const auto refused = survivor.ownership(isa_v2_OWNERSHIP_CLAIM);
   ASSERT_TRUE(refused);
-  EXPECT_EQ(refused->last_code, isa_v1_RESULT_REJECTED_NOT_OWNER);
+  EXPECT_EQ(refused->last_code, isa_v2_RESULT_REJECTED_NOT_OWNER);
 
   const std::int64_t killed_ns = monotonic_ns();
   kill(child, SIGKILL);
   waitpid(child, nullptr, 0);
-  const auto freed = survivor.wait_status(10s, [](const isa_v1_Status& s) {
-    return s.owner_client_id == 0 && s.state == isa_v1_STATE_HOLD;
+  const auto freed = survivor.wait_status(10s, [](const isa_v2_Status& s) {
+    return s.owner_client_id == 0 && s.state == isa_v2_STATE_HOLD;
   });
   ASSERT_TRUE(freed) << "the dead owner's claim was never released";
   const double freed_after_s = static_cast<double>(freed->time_ns - killed_ns) * 1e-9;
   std::printf("lease: actuator freed and held %.2f s after the owner was killed\n", freed_after_s);
   EXPECT_LT(freed_after_s, 3.0);
-  const auto granted = survivor.ownership(isa_v1_OWNERSHIP_CLAIM);
+  const auto granted = survivor.ownership(isa_v2_OWNERSHIP_CLAIM);
   ASSERT_TRUE(granted);
   EXPECT_EQ(granted->owner_client_id, kOtherId) << granted->last_reason;
 }

@@ -72,18 +72,18 @@ bool TestClient::connect(std::chrono::milliseconds timeout) {
          motion_writer_.wait_for_readers(1, t) && motion_result_reader_.wait_for_writers(1, t);
 }
 
-std::optional<isa_v1_OwnershipStatus> TestClient::ownership(
-    isa_v1_OwnershipAction action, std::optional<std::uint32_t> actuator_id) {
+std::optional<isa_v2_OwnershipStatus> TestClient::ownership(
+    isa_v2_OwnershipAction action, std::optional<std::uint32_t> actuator_id) {
   const std::uint32_t actuator = actuator_id.value_or(actuator_);
-  isa_v1_OwnershipRequest request{};
+  isa_v2_OwnershipRequest request{};
   request.actuator_id = actuator;
   request.client_id = client_id_;
   request.request_id = next_request_id();
   request.action = action;
   std::snprintf(request.client_name, sizeof request.client_name, "%s", name_.c_str());
   if (ownership_writer_.write(request) < 0) return std::nullopt;
-  std::optional<isa_v1_OwnershipStatus> answer;
-  wait_for(ownership_status_reader_, participant_, 10s, [&](const isa_v1_OwnershipStatus& s) {
+  std::optional<isa_v2_OwnershipStatus> answer;
+  wait_for(ownership_status_reader_, participant_, 10s, [&](const isa_v2_OwnershipStatus& s) {
     if (s.actuator_id != actuator || s.last_client_id != client_id_ ||
         s.last_request_id != request.request_id)
       return false;
@@ -93,14 +93,14 @@ std::optional<isa_v1_OwnershipStatus> TestClient::ownership(
   return answer;
 }
 
-std::optional<isa_v1_StateCommandResult> TestClient::command(
-    isa_v1_StateCommandKind kind, std::optional<std::uint32_t> actuator_id,
+std::optional<isa_v2_StateCommandResult> TestClient::command(
+    isa_v2_StateCommandKind kind, std::optional<std::uint32_t> actuator_id,
     std::optional<std::uint64_t> request_id, std::chrono::milliseconds timeout) {
   const std::uint32_t actuator = actuator_id.value_or(actuator_);
-  const isa_v1_StateCommand cmd{actuator, client_id_, request_id.value_or(next_request_id()), kind};
+  const isa_v2_StateCommand cmd{actuator, client_id_, request_id.value_or(next_request_id()), kind};
   if (command_writer_.write(cmd) < 0) return std::nullopt;
-  std::optional<isa_v1_StateCommandResult> result;
-  wait_for(result_reader_, participant_, timeout, [&](const isa_v1_StateCommandResult& r) {
+  std::optional<isa_v2_StateCommandResult> result;
+  wait_for(result_reader_, participant_, timeout, [&](const isa_v2_StateCommandResult& r) {
     if (r.client_id != client_id_ || r.request_id != cmd.request_id) return false;
     result = r;
     return true;
@@ -108,13 +108,13 @@ std::optional<isa_v1_StateCommandResult> TestClient::command(
   return result;
 }
 
-std::optional<isa_v1_TuningResult> TestClient::tune(isa_v1_TuningRequest request,
+std::optional<isa_v2_TuningResult> TestClient::tune(isa_v2_TuningRequest request,
                                                     std::chrono::milliseconds timeout) {
   request.client_id = client_id_;
   if (request.request_id == 0) request.request_id = next_request_id();
   if (tuning_writer_.write(request) < 0) return std::nullopt;
-  std::optional<isa_v1_TuningResult> result;
-  wait_for(tuning_result_reader_, participant_, timeout, [&](const isa_v1_TuningResult& r) {
+  std::optional<isa_v2_TuningResult> result;
+  wait_for(tuning_result_reader_, participant_, timeout, [&](const isa_v2_TuningResult& r) {
     if (r.client_id != client_id_ || r.request_id != request.request_id) return false;
     result = r;
     return true;
@@ -125,24 +125,24 @@ std::optional<isa_v1_TuningResult> TestClient::tune(isa_v1_TuningRequest request
 std::optional<MotionOutcome> TestClient::find_motion_result(std::uint64_t request_id,
                                                             bool end) const {
   for (const auto& [id, outcome] : motion_results_) {
-    if (id == request_id && (outcome.code != isa_v1_RESULT_ACCEPTED) == end) return outcome;
+    if (id == request_id && (outcome.code != isa_v2_RESULT_ACCEPTED) == end) return outcome;
   }
   return std::nullopt;
 }
 
 void TestClient::take_motion_results(std::chrono::milliseconds timeout, std::uint64_t request_id,
                                      bool end) {
-  wait_for(motion_result_reader_, participant_, timeout, [&](const isa_v1_MotionResult& r) {
+  wait_for(motion_result_reader_, participant_, timeout, [&](const isa_v2_MotionResult& r) {
     if (r.client_id != client_id_) return false;
     motion_results_.emplace_back(
         r.request_id,
         MotionOutcome{r.code, r.reason, {r.sweep._buffer, r.sweep._buffer + r.sweep._length}});
     // Waiting for the first result, any result of the request will do.
-    return r.request_id == request_id && (!end || r.code != isa_v1_RESULT_ACCEPTED);
+    return r.request_id == request_id && (!end || r.code != isa_v2_RESULT_ACCEPTED);
   });
 }
 
-std::optional<MotionOutcome> TestClient::motion(isa_v1_MotionCommand command, bool until_end,
+std::optional<MotionOutcome> TestClient::motion(isa_v2_MotionCommand command, bool until_end,
                                                 std::chrono::milliseconds timeout) {
   command.actuator_id = command.actuator_id == 0 ? actuator_ : command.actuator_id;
   command.client_id = client_id_;
@@ -152,7 +152,7 @@ std::optional<MotionOutcome> TestClient::motion(isa_v1_MotionCommand command, bo
   take_motion_results(timeout, command.request_id, false);
   std::optional<MotionOutcome> first = find_motion_result(command.request_id, false);
   if (!first) first = find_motion_result(command.request_id, true);
-  if (!first || !until_end || first->code != isa_v1_RESULT_ACCEPTED) return first;
+  if (!first || !until_end || first->code != isa_v2_RESULT_ACCEPTED) return first;
   return motion_end(command.request_id, timeout);
 }
 
@@ -164,17 +164,17 @@ std::optional<MotionOutcome> TestClient::motion_end(std::uint64_t request_id,
 }
 
 bool TestClient::claim_and_activate() {
-  const auto claimed = ownership(isa_v1_OWNERSHIP_CLAIM);
+  const auto claimed = ownership(isa_v2_OWNERSHIP_CLAIM);
   if (!claimed || claimed->owner_client_id != client_id_) return false;
-  const auto enabled = command(isa_v1_STATE_COMMAND_ENABLE);
-  const auto activated = command(isa_v1_STATE_COMMAND_ACTIVATE);
-  return enabled && enabled->code == isa_v1_RESULT_ACCEPTED && activated &&
-         activated->state_after == isa_v1_STATE_ACTIVE;
+  const auto enabled = command(isa_v2_STATE_COMMAND_ENABLE);
+  const auto activated = command(isa_v2_STATE_COMMAND_ACTIVATE);
+  return enabled && enabled->code == isa_v2_RESULT_ACCEPTED && activated &&
+         activated->state_after == isa_v2_STATE_ACTIVE;
 }
 
 void TestClient::send_setpoint(double position_m, std::optional<std::uint32_t> actuator_id) {
   const std::uint32_t actuator = actuator_id.value_or(actuator_);
-  isa_v1_Setpoint sp{};
+  isa_v2_Setpoint sp{};
   sp.actuator_id = actuator;
   sp.client_id = client_id_;
   sp.sequence_number = ++setpoint_sequence_;
@@ -183,10 +183,10 @@ void TestClient::send_setpoint(double position_m, std::optional<std::uint32_t> a
   setpoint_writer_.write(sp);
 }
 
-std::optional<isa_v1_Status> TestClient::wait_status(
-    std::chrono::milliseconds timeout, const std::function<bool(const isa_v1_Status&)>& pred) {
-  std::optional<isa_v1_Status> found;
-  wait_for(status_reader_, participant_, timeout, [&](const isa_v1_Status& s) {
+std::optional<isa_v2_Status> TestClient::wait_status(
+    std::chrono::milliseconds timeout, const std::function<bool(const isa_v2_Status&)>& pred) {
+  std::optional<isa_v2_Status> found;
+  wait_for(status_reader_, participant_, timeout, [&](const isa_v2_Status& s) {
     if (s.actuator_id != actuator_ || !pred(s)) return false;
     found = s;
     return true;
@@ -194,9 +194,9 @@ std::optional<isa_v1_Status> TestClient::wait_status(
   return found;
 }
 
-std::optional<isa_v1_Telemetry> TestClient::next_telemetry(std::chrono::milliseconds timeout) {
-  std::optional<isa_v1_Telemetry> found;
-  wait_for(telemetry_reader_, participant_, timeout, [&](const isa_v1_Telemetry& t) {
+std::optional<isa_v2_Telemetry> TestClient::next_telemetry(std::chrono::milliseconds timeout) {
+  std::optional<isa_v2_Telemetry> found;
+  wait_for(telemetry_reader_, participant_, timeout, [&](const isa_v2_Telemetry& t) {
     if (t.actuator_id != actuator_) return false;
     found = t;
     return true;
@@ -204,7 +204,7 @@ std::optional<isa_v1_Telemetry> TestClient::next_telemetry(std::chrono::millisec
   return found;
 }
 
-std::optional<isa_v1_Telemetry> TestClient::fresh_telemetry(std::chrono::milliseconds timeout) {
+std::optional<isa_v2_Telemetry> TestClient::fresh_telemetry(std::chrono::milliseconds timeout) {
   while (telemetry_reader_.take() > 0) {
   }
   return next_telemetry(timeout);

@@ -58,9 +58,9 @@ bool wait_for(idl::Reader<T>& reader, const idl::Participant& participant,
 // One client of the service: its own participant, every endpoint it needs, matched.
 // A MotionResult copied out of the reader's buffers.
 struct MotionOutcome {
-  isa_v1_ResultCode code = isa_v1_RESULT_ACCEPTED;
+  isa_v2_ResultCode code = isa_v2_RESULT_ACCEPTED;
   std::string reason;
-  std::vector<isa_v1_SweepPoint> sweep;
+  std::vector<isa_v2_SweepPoint> sweep;
 };
 
 class TestClient {
@@ -72,18 +72,18 @@ class TestClient {
   // Waits until the service's endpoints have matched ours; false on timeout.
   bool connect(std::chrono::milliseconds timeout);
   // Claim / release; the OwnershipStatus that answered this request (nullopt: no answer).
-  std::optional<isa_v1_OwnershipStatus> ownership(isa_v1_OwnershipAction action,
+  std::optional<isa_v2_OwnershipStatus> ownership(isa_v2_OwnershipAction action,
                                                   std::optional<std::uint32_t> actuator = {});
   // A state command and its result (nullopt: no result within the timeout).
-  std::optional<isa_v1_StateCommandResult> command(isa_v1_StateCommandKind kind,
+  std::optional<isa_v2_StateCommandResult> command(isa_v2_StateCommandKind kind,
                                                    std::optional<std::uint32_t> actuator = {},
                                                    std::optional<std::uint64_t> request_id = {},
                                                    std::chrono::milliseconds timeout = 10s);
-  std::optional<isa_v1_TuningResult> tune(isa_v1_TuningRequest request,
+  std::optional<isa_v2_TuningResult> tune(isa_v2_TuningRequest request,
                                           std::chrono::milliseconds timeout = 10s);
   // Sends a motion command; its first result (ACCEPTED or a rejection), and with
   // `until_end` then its end (COMPLETED / ABORTED). nullopt: nothing within the timeout.
-  std::optional<MotionOutcome> motion(isa_v1_MotionCommand command, bool until_end,
+  std::optional<MotionOutcome> motion(isa_v2_MotionCommand command, bool until_end,
                                       std::chrono::milliseconds timeout = 10s);
   // The end of the motion with this request id.
   std::optional<MotionOutcome> motion_end(std::uint64_t request_id,
@@ -92,18 +92,18 @@ class TestClient {
   bool claim_and_activate();
   void send_setpoint(double position_m, std::optional<std::uint32_t> actuator = {});
   // The next Status of the actuator that satisfies pred.
-  std::optional<isa_v1_Status> wait_status(std::chrono::milliseconds timeout,
-                                           const std::function<bool(const isa_v1_Status&)>& pred);
+  std::optional<isa_v2_Status> wait_status(std::chrono::milliseconds timeout,
+                                           const std::function<bool(const isa_v2_Status&)>& pred);
   // The next telemetry sample of the actuator (the oldest the reader holds).
-  std::optional<isa_v1_Telemetry> next_telemetry(std::chrono::milliseconds timeout);
+  std::optional<isa_v2_Telemetry> next_telemetry(std::chrono::milliseconds timeout);
   // A sample published after this call: the reader's backlog is dropped first.
-  std::optional<isa_v1_Telemetry> fresh_telemetry(std::chrono::milliseconds timeout);
+  std::optional<isa_v2_Telemetry> fresh_telemetry(std::chrono::milliseconds timeout);
 
   std::uint64_t client_id() const { return client_id_; }
   std::uint64_t next_request_id() { return ++request_id_; }
   std::uint64_t last_request_id() const { return request_id_; }
   idl::Participant& participant() { return participant_; }
-  idl::Writer<isa_v1_Setpoint>& setpoint_writer() { return setpoint_writer_; }
+  idl::Writer<isa_v2_Setpoint>& setpoint_writer() { return setpoint_writer_; }
 
  private:
   std::uint64_t client_id_;
@@ -116,29 +116,29 @@ class TestClient {
   std::optional<MotionOutcome> find_motion_result(std::uint64_t request_id, bool end) const;
   void take_motion_results(std::chrono::milliseconds timeout, std::uint64_t request_id, bool end);
   idl::Participant participant_;
-  idl::Topic<isa_v1_Status> status_topic_{participant_};
-  idl::Topic<isa_v1_Telemetry> telemetry_topic_{participant_};
-  idl::Topic<isa_v1_StateCommand> command_topic_{participant_};
-  idl::Topic<isa_v1_StateCommandResult> result_topic_{participant_};
-  idl::Topic<isa_v1_Setpoint> setpoint_topic_{participant_};
-  idl::Topic<isa_v1_TuningRequest> tuning_topic_{participant_};
-  idl::Topic<isa_v1_TuningResult> tuning_result_topic_{participant_};
-  idl::Topic<isa_v1_OwnershipRequest> ownership_topic_{participant_};
-  idl::Topic<isa_v1_OwnershipStatus> ownership_status_topic_{participant_};
-  idl::Topic<isa_v1_MotionCommand> motion_topic_{participant_};
-  idl::Topic<isa_v1_MotionResult> motion_result_topic_{participant_};
-  idl::Reader<isa_v1_Status> status_reader_{participant_, status_topic_, 16};
-  idl::Reader<isa_v1_Telemetry> telemetry_reader_{participant_, telemetry_topic_, 64};
-  idl::Reader<isa_v1_StateCommandResult> result_reader_{participant_, result_topic_, 16};
-  idl::Reader<isa_v1_TuningResult> tuning_result_reader_{participant_, tuning_result_topic_, 16};
-  idl::Reader<isa_v1_OwnershipStatus> ownership_status_reader_{participant_,
+  idl::Topic<isa_v2_Status> status_topic_{participant_};
+  idl::Topic<isa_v2_Telemetry> telemetry_topic_{participant_};
+  idl::Topic<isa_v2_StateCommand> command_topic_{participant_};
+  idl::Topic<isa_v2_StateCommandResult> result_topic_{participant_};
+  idl::Topic<isa_v2_Setpoint> setpoint_topic_{participant_};
+  idl::Topic<isa_v2_TuningRequest> tuning_topic_{participant_};
+  idl::Topic<isa_v2_TuningResult> tuning_result_topic_{participant_};
+  idl::Topic<isa_v2_OwnershipRequest> ownership_topic_{participant_};
+  idl::Topic<isa_v2_OwnershipStatus> ownership_status_topic_{participant_};
+  idl::Topic<isa_v2_MotionCommand> motion_topic_{participant_};
+  idl::Topic<isa_v2_MotionResult> motion_result_topic_{participant_};
+  idl::Reader<isa_v2_Status> status_reader_{participant_, status_topic_, 16};
+  idl::Reader<isa_v2_Telemetry> telemetry_reader_{participant_, telemetry_topic_, 64};
+  idl::Reader<isa_v2_StateCommandResult> result_reader_{participant_, result_topic_, 16};
+  idl::Reader<isa_v2_TuningResult> tuning_result_reader_{participant_, tuning_result_topic_, 16};
+  idl::Reader<isa_v2_OwnershipStatus> ownership_status_reader_{participant_,
                                                                ownership_status_topic_, 16};
-  idl::Writer<isa_v1_StateCommand> command_writer_{participant_, command_topic_};
-  idl::Writer<isa_v1_Setpoint> setpoint_writer_{participant_, setpoint_topic_};
-  idl::Writer<isa_v1_TuningRequest> tuning_writer_{participant_, tuning_topic_};
-  idl::Writer<isa_v1_OwnershipRequest> ownership_writer_{participant_, ownership_topic_};
-  idl::Writer<isa_v1_MotionCommand> motion_writer_{participant_, motion_topic_};
-  idl::Reader<isa_v1_MotionResult> motion_result_reader_{participant_, motion_result_topic_, 16};
+  idl::Writer<isa_v2_StateCommand> command_writer_{participant_, command_topic_};
+  idl::Writer<isa_v2_Setpoint> setpoint_writer_{participant_, setpoint_topic_};
+  idl::Writer<isa_v2_TuningRequest> tuning_writer_{participant_, tuning_topic_};
+  idl::Writer<isa_v2_OwnershipRequest> ownership_writer_{participant_, ownership_topic_};
+  idl::Writer<isa_v2_MotionCommand> motion_writer_{participant_, motion_topic_};
+  idl::Reader<isa_v2_MotionResult> motion_result_reader_{participant_, motion_result_topic_, 16};
 };
 
 class ServiceProcess : public ::testing::Test {

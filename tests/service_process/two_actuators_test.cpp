@@ -16,18 +16,18 @@ TEST_F(ServiceProcess, TwoActuatorsAreIndependent) {
   ASSERT_TRUE(second.connect(20s));
   ASSERT_TRUE(first.claim_and_activate());
   ASSERT_TRUE(second.claim_and_activate());  // another actuator: another owner is fine
-  const auto refused = first.ownership(isa_v1_OWNERSHIP_CLAIM, 2);
+  const auto refused = first.ownership(isa_v2_OWNERSHIP_CLAIM, 2);
   ASSERT_TRUE(refused);
-  EXPECT_EQ(refused->last_code, isa_v1_RESULT_REJECTED_NOT_OWNER);
+  EXPECT_EQ(refused->last_code, isa_v2_RESULT_REJECTED_NOT_OWNER);
 
   const auto before = first.fresh_telemetry(5s);
   ASSERT_TRUE(before);
-  isa_v1_MotionCommand move{};
-  move.kind = isa_v1_MOTION_MOVE_TO;
+  isa_v2_MotionCommand move{};
+  move.kind = isa_v2_MOTION_MOVE_TO;
   move.target_position_m = 0.070;
   const auto end = second.motion(move, true);
   ASSERT_TRUE(end);
-  EXPECT_EQ(end->code, isa_v1_RESULT_COMPLETED) << end->reason;
+  EXPECT_EQ(end->code, isa_v2_RESULT_COMPLETED) << end->reason;
   const auto moved = second.fresh_telemetry(5s);
   const auto held = first.fresh_telemetry(5s);
   ASSERT_TRUE(moved && held);
@@ -35,9 +35,9 @@ TEST_F(ServiceProcess, TwoActuatorsAreIndependent) {
   EXPECT_EQ(held->actuator_id, 1u);
   EXPECT_NEAR(moved->demand_position_m, 0.070, 1e-6);
   EXPECT_NEAR(held->demand_position_m, before->demand_position_m, 1e-9);
-  EXPECT_EQ(held->state, isa_v1_STATE_ACTIVE);
+  EXPECT_EQ(held->state, isa_v2_STATE_ACTIVE);
   const auto status = second.wait_status(
-      5s, [](const isa_v1_Status& s) { return std::string(s.actuator_name) == "rig2"; });
+      5s, [](const isa_v2_Status& s) { return std::string(s.actuator_name) == "rig2"; });
   EXPECT_TRUE(status);
 }
 

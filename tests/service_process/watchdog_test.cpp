@@ -18,7 +18,7 @@ TEST_F(ServiceProcess, SetpointStreamStopGoesStoppingThenHoldWithinTheTimeout) {
   TestClient client(domain_, kClientId, "watchdog-test");
   ASSERT_TRUE(client.connect(20s));
   ASSERT_TRUE(client.claim_and_activate());
-  const std::optional<isa_v1_Telemetry> t = client.next_telemetry(10s);
+  const std::optional<isa_v2_Telemetry> t = client.next_telemetry(10s);
   ASSERT_TRUE(t);
 
   // Stream at ~500 Hz for 0.3 s: the watchdog must not fire while the stream runs.
@@ -30,9 +30,9 @@ TEST_F(ServiceProcess, SetpointStreamStopGoesStoppingThenHoldWithinTheTimeout) {
     std::this_thread::sleep_for(2ms);
   }
   const auto stopping = client.wait_status(
-      5s, [](const isa_v1_Status& s) { return s.state == isa_v1_STATE_STOPPING; });
+      5s, [](const isa_v2_Status& s) { return s.state == isa_v2_STATE_STOPPING; });
   ASSERT_TRUE(stopping) << "no STOPPING after the stream stopped";
-  EXPECT_EQ(stopping->previous_state, isa_v1_STATE_ACTIVE);
+  EXPECT_EQ(stopping->previous_state, isa_v2_STATE_ACTIVE);
   EXPECT_STREQ(stopping->transition_reason, "setpoint stream timed out: decelerating to rest");
   const std::int64_t after_ns = stopping->transition_time_ns - last_sent_ns;
   const auto timeout_ns = static_cast<std::int64_t>(kTimeout_s * 1e9);
@@ -43,9 +43,9 @@ TEST_F(ServiceProcess, SetpointStreamStopGoesStoppingThenHoldWithinTheTimeout) {
               after_ns * 1e-6, kTimeout_s * 1e3);
 
   const auto hold =
-      client.wait_status(5s, [](const isa_v1_Status& s) { return s.state == isa_v1_STATE_HOLD; });
+      client.wait_status(5s, [](const isa_v2_Status& s) { return s.state == isa_v2_STATE_HOLD; });
   ASSERT_TRUE(hold) << "no HOLD after STOPPING";
-  EXPECT_EQ(hold->previous_state, isa_v1_STATE_STOPPING);
+  EXPECT_EQ(hold->previous_state, isa_v2_STATE_STOPPING);
 }
 
 }  // namespace

@@ -91,7 +91,7 @@ int state_command(Context& context, const Step& step, std::uint32_t id) {
   return report(context, step, id, r, json, text);
 }
 
-isa_v1_TuningRequest apply(const TuningChange& change, isa_v1_TuningRequest request) {
+isa_v2_TuningRequest apply(const TuningChange& change, isa_v2_TuningRequest request) {
   if (change.controller) request.controller_kind = *change.controller;
   if (change.demand_source) request.demand_source = *change.demand_source;
   request.has_smc = change.changes_smc();
@@ -108,8 +108,8 @@ isa_v1_TuningRequest apply(const TuningChange& change, isa_v1_TuningRequest requ
 }
 
 int tune(Context& context, const Step& step, std::uint32_t id) {
-  const isa_v1_Status status = context.client.require_actuator(id, context.timeout);
-  const isa_v1_TuningRequest request = apply(step.tuning, isa::client::tuning_from(status));
+  const isa_v2_Status status = context.client.require_actuator(id, context.timeout);
+  const isa_v2_TuningRequest request = apply(step.tuning, isa::client::tuning_from(status));
   const isa::client::TuningResult r = context.client.tune(id, request, context.timeout);
   JsonObject json = result_json(step.name, id, r);
   json.text("controller", isa::client::to_text(request.controller_kind))

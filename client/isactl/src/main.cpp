@@ -53,7 +53,7 @@ int run_steps(Context& context, const std::vector<Step>& steps) {
     } catch (const isa::client::TimeoutError& e) {
       return fail(kExitTimeout, step.name, e.what());
     } catch (const isa::client::RejectedError& e) {
-      return fail(e.code() == isa_v1_RESULT_ABORTED ? kExitAborted : kExitRejected, step.name,
+      return fail(e.code() == isa_v2_RESULT_ABORTED ? kExitAborted : kExitRejected, step.name,
                   e.what());
     }
   }

@@ -29,11 +29,11 @@ constexpr auto kSettleTail = 300ms;
 constexpr auto kTelemetryWait = 20ms;
 constexpr auto kResultWait = 50ms;  // between looks at Ctrl-C while a motion runs
 
-bool is_step(const isa_v1_MotionCommand& command) {
-  return command.kind == isa_v1_MOTION_MOVE_TO || command.kind == isa_v1_MOTION_STEP;
+bool is_step(const isa_v2_MotionCommand& command) {
+  return command.kind == isa_v2_MOTION_MOVE_TO || command.kind == isa_v2_MOTION_STEP;
 }
 
-std::chrono::nanoseconds end_timeout(const Context& context, const isa_v1_MotionCommand& command) {
+std::chrono::nanoseconds end_timeout(const Context& context, const isa_v2_MotionCommand& command) {
   return context.timeout +
          std::chrono::duration_cast<std::chrono::nanoseconds>(
              std::chrono::duration<double>(isa::client::expected_duration_s(command)));
@@ -42,7 +42,7 @@ std::chrono::nanoseconds end_timeout(const Context& context, const isa_v1_Motion
 void drain(isa::client::TelemetrySubscription& telemetry, std::vector<TracePoint>& trace,
            std::int64_t& first_ns) {
   for (auto batch = telemetry.take(); !batch.empty(); batch = telemetry.take()) {
-    for (const isa_v1_Telemetry& t : batch) {
+    for (const isa_v2_Telemetry& t : batch) {
       if (trace.empty()) first_ns = t.sample_time_ns;
       trace.push_back({static_cast<double>(t.sample_time_ns - first_ns) * 1e-9, t.piston_position_m,
                        t.demand_position_m});
@@ -124,7 +124,7 @@ void print_sweep(const Context& context, JsonObject& json, const isa::client::Mo
 
 int run_motion(Context& context, const Step& step) {
   const std::uint32_t id = *context.actuator;
-  const isa_v1_MotionCommand& command = step.motion;
+  const isa_v2_MotionCommand& command = step.motion;
   isa::client::Client& client = context.client;
   // Step metrics need the response: subscribed (and matched) before the command goes, so the
   // trace starts before the motion.
@@ -142,7 +142,7 @@ int run_motion(Context& context, const Step& step) {
   bool stopped = false;
   std::optional<Clock::time_point> tail_end;
   while (pending.accepted()) {
-    if (context.interrupted.load() && !stopped && command.kind != isa_v1_MOTION_STOP) {
+    if (context.interrupted.load() && !stopped && command.kind != isa_v2_MOTION_STOP) {
       std::fprintf(stderr, "isactl: interrupted: stopping the motion\n");
       client.run_motion(id, isa::client::stop(), context.timeout, context.timeout);
       stopped = true;
@@ -162,7 +162,7 @@ int run_motion(Context& context, const Step& step) {
             " s");
       continue;
     }
-    if (!telemetry || pending.end->code != isa_v1_RESULT_COMPLETED) break;
+    if (!telemetry || pending.end->code != isa_v2_RESULT_COMPLETED) break;
     if (!tail_end) tail_end = Clock::now() + kSettleTail;
     if (Clock::now() >= *tail_end) break;
   }
@@ -171,21 +171,21 @@ int run_motion(Context& context, const Step& step) {
   JsonObject json = result_json(step.name, id, result);
   if (!context.json && result.succeeded())
     std::printf("%s\n", result_text(step.name, result).c_str());
-  if (result.code == isa_v1_RESULT_COMPLETED && is_step(command)) {
+  if (result.code == isa_v2_RESULT_COMPLETED && is_step(command)) {
     if (const std::optional<StepResponse> response =
             analyse_step(trace, command.target_position_m)) {
       json.raw("step", step_json(*response).str());
       if (!context.json) std::printf("%s\n", step_text(*response).c_str());
     }
   }
-  if (result.code == isa_v1_RESULT_COMPLETED && command.kind == isa_v1_MOTION_SWEEP)
+  if (result.code == isa_v2_RESULT_COMPLETED && command.kind == isa_v2_MOTION_SWEEP)
     print_sweep(context, json, result);
   if (context.json) std::printf("%s\n", json.str().c_str());
 
   if (stopped) return kExitInterrupted;
   if (result.succeeded()) return kExitOk;
   std::fprintf(stderr, "isactl: actuator %u: %s\n", id, result_text(step.name, result).c_str());
-  return result.code == isa_v1_RESULT_ABORTED ? kExitAborted : kExitRejected;
+  return result.code == isa_v2_RESULT_ABORTED ? kExitAborted : kExitRejected;
 }
 
 }  // namespace isactl

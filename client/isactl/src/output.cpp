@@ -23,7 +23,7 @@ std::uint64_t owner_id_of(const ActuatorInfo& info) {
   return info.ownership ? info.ownership->owner_client_id : info.status.owner_client_id;
 }
 
-JsonObject tuning_json(const isa_v1_Status& s) {
+JsonObject tuning_json(const isa_v2_Status& s) {
   JsonObject smc;
   smc.number("lambda_rad_s", s.smc.lambda_rad_s)
       .number("eta_m_s3", s.smc.eta_m_s3)
@@ -41,7 +41,7 @@ JsonObject tuning_json(const isa_v1_Status& s) {
   return tuning;
 }
 
-JsonObject loop_json(const isa_v1_LoopStatistics& l) {
+JsonObject loop_json(const isa_v2_LoopStatistics& l) {
   JsonObject loop;
   loop.integer("period_ns", l.period_ns)
       .unsigned_integer("cycles", l.cycles)
@@ -57,7 +57,7 @@ JsonObject loop_json(const isa_v1_LoopStatistics& l) {
 }
 
 JsonObject summary_json(const ActuatorInfo& info) {
-  const isa_v1_Status& s = info.status;
+  const isa_v2_Status& s = info.status;
   JsonObject o;
   o.unsigned_integer("actuator_id", s.actuator_id)
       .text("name", text_of(s.actuator_name))
@@ -82,7 +82,7 @@ std::string owner_of(const ActuatorInfo& info) {
 std::string list_text(const std::vector<ActuatorInfo>& actuators) {
   std::string out = format("%-6s %-16s %-10s %-24s %s\n", "id", "name", "state", "owner", "faults");
   for (const ActuatorInfo& info : actuators) {
-    const isa_v1_Status& s = info.status;
+    const isa_v2_Status& s = info.status;
     // A latched fault whose cause has gone still keeps the actuator in FAULT: show it.
     std::string faults = isa::client::fault_text(s.active_faults);
     if (s.latched_faults != s.active_faults)
@@ -100,8 +100,8 @@ std::string list_json(const std::vector<ActuatorInfo>& actuators) {
 }
 
 std::string status_text(const ActuatorInfo& info) {
-  const isa_v1_Status& s = info.status;
-  const isa_v1_LoopStatistics& l = s.loop;
+  const isa_v2_Status& s = info.status;
+  const isa_v2_LoopStatistics& l = s.loop;
   std::string out;
   out += format("actuator %u (%s), %s backend\n", s.actuator_id, text_of(s.actuator_name).c_str(),
                 to_text(s.backend).c_str());
@@ -143,7 +143,7 @@ std::string status_text(const ActuatorInfo& info) {
 }
 
 std::string status_json(const ActuatorInfo& info) {
-  const isa_v1_Status& s = info.status;
+  const isa_v2_Status& s = info.status;
   JsonObject o = summary_json(info);
   o.text("previous_state", to_text(s.previous_state))
       .integer("transition_time_ns", s.transition_time_ns)

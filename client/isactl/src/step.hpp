@@ -21,8 +21,8 @@ enum class StepKind {
 
 // Changes to the tuning in force; what is not given stays as it is.
 struct TuningChange {
-  std::optional<isa_v1_ControllerKind> controller;
-  std::optional<isa_v1_DemandSource> demand_source;
+  std::optional<isa_v2_ControllerKind> controller;
+  std::optional<isa_v2_DemandSource> demand_source;
   std::optional<double> lambda_rad_s;
   std::optional<double> eta_m_s3;
   std::optional<double> gain_bound;
@@ -39,8 +39,8 @@ struct TuningChange {
 struct Step {
   std::string name;  // the command as typed ("move", "quick-stop", ...)
   StepKind kind = StepKind::kList;
-  isa_v1_StateCommandKind state_command = isa_v1_STATE_COMMAND_ENABLE;
-  isa_v1_MotionCommand motion{};
+  isa_v2_StateCommandKind state_command = isa_v2_STATE_COMMAND_ENABLE;
+  isa_v2_MotionCommand motion{};
   TuningChange tuning;
   double watch_duration_s = 0.0;  // 0: until Ctrl-C
 };

@@ -10,7 +10,7 @@
 namespace isactl {
 
 namespace {
-constexpr long long kMaxSweepPoints = isa_v1_MAX_SWEEP_POINTS;
+constexpr long long kMaxSweepPoints = isa_v2_MAX_SWEEP_POINTS;
 constexpr long long kMaxCycles = 1000;  // the service's bound
 }  // namespace
 

@@ -26,13 +26,13 @@ constexpr auto kTelemetryWait = 20ms;
 constexpr double kBar = 1e5;
 
 struct Watched {
-  isa_v1_Telemetry latest{};
+  isa_v2_Telemetry latest{};
   std::uint64_t samples = 0;
   std::uint64_t lost = 0;  // sequence gaps since watching began
 };
 
 std::string line_of(const Watched& w) {
-  const isa_v1_Telemetry& t = w.latest;
+  const isa_v2_Telemetry& t = w.latest;
   char text[256];
   std::snprintf(text, sizeof text,
                 "%u %-8s pos %8.3f mm  demand %8.3f mm  spool %+7.4f mm  P1 %6.1f  P2 %6.1f  "
@@ -46,7 +46,7 @@ std::string line_of(const Watched& w) {
 }
 
 std::string json_of(const Watched& w) {
-  const isa_v1_Telemetry& t = w.latest;
+  const isa_v2_Telemetry& t = w.latest;
   JsonObject o;
   o.unsigned_integer("actuator_id", t.actuator_id)
       .unsigned_integer("sequence_number", t.sequence_number)
@@ -86,7 +86,7 @@ int watch(Context& context, const Step& step) {
   while (!context.interrupted.load() && (step.watch_duration_s == 0.0 || Clock::now() < end)) {
     telemetry.wait(kTelemetryWait);
     for (auto batch = telemetry.take(); !batch.empty(); batch = telemetry.take()) {
-      for (const isa_v1_Telemetry& t : batch) {
+      for (const isa_v2_Telemetry& t : batch) {
         Watched& w = watched[t.actuator_id];
         if (w.samples > 0 && t.sequence_number > w.latest.sequence_number + 1)
           w.lost += t.sequence_number - w.latest.sequence_number - 1;

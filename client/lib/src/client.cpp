@@ -45,7 +45,7 @@ Client::Impl::Impl(dds_domainid_t domain_id, std::string client_name, std::uint6
 void Client::Impl::take_statuses() {
   while (status_reader.take() > 0) {
     for (std::size_t i = 0; i < status_reader.count(); ++i) {
-      const isa_v1_Status& status = status_reader.sample(i);
+      const isa_v2_Status& status = status_reader.sample(i);
       if (status_reader.valid(i)) {
         statuses[status.actuator_id] = status;
       } else if (status_reader.info(i).instance_state != DDS_IST_ALIVE) {
@@ -56,7 +56,7 @@ void Client::Impl::take_statuses() {
   }
 }
 
-std::optional<isa_v1_Status> Client::Impl::wait_for_status(std::uint32_t actuator_id,
+std::optional<isa_v2_Status> Client::Impl::wait_for_status(std::uint32_t actuator_id,
                                                            Clock::time_point deadline) {
   for (;;) {
     take_statuses();
@@ -69,10 +69,10 @@ std::optional<isa_v1_Status> Client::Impl::wait_for_status(std::uint32_t actuato
   }
 }
 
-isa_v1_Status Client::Impl::require_actuator(std::uint32_t actuator_id,
+isa_v2_Status Client::Impl::require_actuator(std::uint32_t actuator_id,
                                              Clock::time_point deadline) {
   const Clock::time_point start = Clock::now();
-  std::optional<isa_v1_Status> status = wait_for_status(actuator_id, deadline);
+  std::optional<isa_v2_Status> status = wait_for_status(actuator_id, deadline);
   if (!status) throw UnknownActuatorError(actuator_id, seconds(deadline - start));
   return *status;
 }
@@ -125,24 +125,24 @@ std::vector<ActuatorInfo> Client::discover(std::chrono::nanoseconds timeout,
   return actuators();
 }
 
-std::optional<isa_v1_Status> Client::wait_for_status(std::uint32_t actuator_id,
+std::optional<isa_v2_Status> Client::wait_for_status(std::uint32_t actuator_id,
                                                      std::chrono::nanoseconds timeout) {
   return impl_->wait_for_status(actuator_id, Clock::now() + timeout);
 }
 
-isa_v1_Status Client::require_actuator(std::uint32_t actuator_id,
+isa_v2_Status Client::require_actuator(std::uint32_t actuator_id,
                                        std::chrono::nanoseconds timeout) {
   return impl_->require_actuator(actuator_id, Clock::now() + timeout);
 }
 
-std::optional<isa_v1_OwnershipStatus> Client::ownership(std::uint32_t actuator_id) {
+std::optional<isa_v2_OwnershipStatus> Client::ownership(std::uint32_t actuator_id) {
   impl_->take_ownerships();
   if (auto it = impl_->ownerships.find(actuator_id); it != impl_->ownerships.end())
     return it->second;
   return std::nullopt;
 }
 
-StateCommandResult to_result(const isa_v1_StateCommandResult& sample) {
+StateCommandResult to_result(const isa_v2_StateCommandResult& sample) {
   StateCommandResult result;
   result.code = sample.code;
   result.reason = text_of(sample.reason);
@@ -151,13 +151,13 @@ StateCommandResult to_result(const isa_v1_StateCommandResult& sample) {
   return result;
 }
 
-StateCommandResult Client::command(std::uint32_t actuator_id, isa_v1_StateCommandKind command,
+StateCommandResult Client::command(std::uint32_t actuator_id, isa_v2_StateCommandKind command,
                                    std::chrono::nanoseconds timeout) {
   const Clock::time_point deadline = Clock::now() + timeout;
   impl_->require_actuator(actuator_id, deadline);
   StateChannel& channel = impl_->state_channel;
   channel.connect(deadline);
-  const isa_v1_StateCommand request{actuator_id, impl_->client_id, next_request_id(), command};
+  const isa_v2_StateCommand request{actuator_id, impl_->client_id, next_request_id(), command};
   channel.send(request);
   const std::optional<StateCommandResult> result =
       channel.first_answer(request.request_id, deadline);

@@ -22,14 +22,14 @@
 
 namespace isa::client {
 
-StateCommandResult to_result(const isa_v1_StateCommandResult& sample);
-TuningResult to_result(const isa_v1_TuningResult& sample);
-MotionResult to_result(const isa_v1_MotionResult& sample);
+StateCommandResult to_result(const isa_v2_StateCommandResult& sample);
+TuningResult to_result(const isa_v2_TuningResult& sample);
+MotionResult to_result(const isa_v2_MotionResult& sample);
 
 using StateChannel =
-    RequestChannel<isa_v1_StateCommand, isa_v1_StateCommandResult, StateCommandResult>;
-using TuningChannel = RequestChannel<isa_v1_TuningRequest, isa_v1_TuningResult, TuningResult>;
-using MotionChannel = RequestChannel<isa_v1_MotionCommand, isa_v1_MotionResult, MotionResult>;
+    RequestChannel<isa_v2_StateCommand, isa_v2_StateCommandResult, StateCommandResult>;
+using TuningChannel = RequestChannel<isa_v2_TuningRequest, isa_v2_TuningResult, TuningResult>;
+using MotionChannel = RequestChannel<isa_v2_MotionCommand, isa_v2_MotionResult, MotionResult>;
 
 struct Client::Impl {
   Impl(dds_domainid_t domain, std::string name, std::uint64_t client_id);
@@ -38,11 +38,11 @@ struct Client::Impl {
   // that is no longer alive (its service went away) leaves the Status cache.
   void take_statuses();
   // Returns the OwnershipStatus samples that arrived (oldest first), after caching them.
-  std::vector<isa_v1_OwnershipStatus> take_ownerships();
-  std::optional<isa_v1_Status> wait_for_status(std::uint32_t actuator_id,
+  std::vector<isa_v2_OwnershipStatus> take_ownerships();
+  std::optional<isa_v2_Status> wait_for_status(std::uint32_t actuator_id,
                                                Clock::time_point deadline);
-  isa_v1_Status require_actuator(std::uint32_t actuator_id, Clock::time_point deadline);
-  OwnershipResult ownership_request(std::uint32_t actuator_id, isa_v1_OwnershipAction action,
+  isa_v2_Status require_actuator(std::uint32_t actuator_id, Clock::time_point deadline);
+  OwnershipResult ownership_request(std::uint32_t actuator_id, isa_v2_OwnershipAction action,
                                     std::chrono::nanoseconds timeout);
 
   idl::Participant participant;
@@ -55,18 +55,18 @@ struct Client::Impl {
   TuningChannel tuning_channel;
   MotionChannel motion_channel;
 
-  idl::Topic<isa_v1_Status> status_topic;
-  idl::Reader<isa_v1_Status> status_reader;
+  idl::Topic<isa_v2_Status> status_topic;
+  idl::Reader<isa_v2_Status> status_reader;
   ReaderWait status_wait;
-  std::map<std::uint32_t, isa_v1_Status> statuses;
+  std::map<std::uint32_t, isa_v2_Status> statuses;
 
-  idl::Topic<isa_v1_OwnershipStatus> ownership_topic;
-  idl::Reader<isa_v1_OwnershipStatus> ownership_reader;
+  idl::Topic<isa_v2_OwnershipStatus> ownership_topic;
+  idl::Reader<isa_v2_OwnershipStatus> ownership_reader;
   ReaderWait ownership_wait;
-  std::map<std::uint32_t, isa_v1_OwnershipStatus> ownerships;
+  std::map<std::uint32_t, isa_v2_OwnershipStatus> ownerships;
 
-  std::unique_ptr<idl::Topic<isa_v1_OwnershipRequest>> ownership_request_topic;
-  std::unique_ptr<idl::Writer<isa_v1_OwnershipRequest>> ownership_writer;
+  std::unique_ptr<idl::Topic<isa_v2_OwnershipRequest>> ownership_request_topic;
+  std::unique_ptr<idl::Writer<isa_v2_OwnershipRequest>> ownership_writer;
 };
 
 // "<what> (request_id N): no answer from the service within X s"

@@ -21,7 +21,7 @@ std::string unknown_actuator_message(std::uint32_t actuator_id, double waited_s)
 UnknownActuatorError::UnknownActuatorError(std::uint32_t actuator_id, double waited_s)
     : ClientError(unknown_actuator_message(actuator_id, waited_s)), actuator_id_(actuator_id) {}
 
-RejectedError::RejectedError(const std::string& what, isa_v1_ResultCode code,
+RejectedError::RejectedError(const std::string& what, isa_v2_ResultCode code,
                              const std::string& reason)
     : ClientError(what + ": " + to_text(code) + (reason.empty() ? "" : ": " + reason)),
       code_(code),

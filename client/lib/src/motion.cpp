@@ -10,8 +10,8 @@ namespace isa::client {
 
 namespace {
 
-isa_v1_MotionCommand motion(isa_v1_MotionKind kind) {
-  isa_v1_MotionCommand command{};
+isa_v2_MotionCommand motion(isa_v2_MotionKind kind) {
+  isa_v2_MotionCommand command{};
   command.kind = kind;
   return command;
 }
@@ -19,7 +19,7 @@ isa_v1_MotionCommand motion(isa_v1_MotionKind kind) {
 // The end of a motion: the first answer that is not ACCEPTED (COMPLETED, ABORTED, REJECTED_*).
 std::optional<MotionResult> end_of(const std::vector<MotionResult>& results) {
   const auto it = std::find_if(results.begin(), results.end(), [](const MotionResult& r) {
-    return r.code != isa_v1_RESULT_ACCEPTED;
+    return r.code != isa_v2_RESULT_ACCEPTED;
   });
   if (it == results.end()) return std::nullopt;
   return *it;
@@ -27,9 +27,9 @@ std::optional<MotionResult> end_of(const std::vector<MotionResult>& results) {
 
 }  // namespace
 
-isa_v1_MotionCommand move_to(double target_position_m, double max_velocity_m_s,
+isa_v2_MotionCommand move_to(double target_position_m, double max_velocity_m_s,
                              double max_acceleration_m_s2, double max_jerk_m_s3) {
-  isa_v1_MotionCommand command = motion(isa_v1_MOTION_MOVE_TO);
+  isa_v2_MotionCommand command = motion(isa_v2_MOTION_MOVE_TO);
   command.target_position_m = target_position_m;
   command.max_velocity_m_s = max_velocity_m_s;
   command.max_acceleration_m_s2 = max_acceleration_m_s2;
@@ -37,15 +37,15 @@ isa_v1_MotionCommand move_to(double target_position_m, double max_velocity_m_s,
   return command;
 }
 
-isa_v1_MotionCommand step_to(double target_position_m) {
-  isa_v1_MotionCommand command = motion(isa_v1_MOTION_STEP);
+isa_v2_MotionCommand step_to(double target_position_m) {
+  isa_v2_MotionCommand command = motion(isa_v2_MOTION_STEP);
   command.target_position_m = target_position_m;
   return command;
 }
 
-isa_v1_MotionCommand sine(double centre_position_m, double amplitude_m, double frequency_Hz,
+isa_v2_MotionCommand sine(double centre_position_m, double amplitude_m, double frequency_Hz,
                           double duration_s) {
-  isa_v1_MotionCommand command = motion(isa_v1_MOTION_SINE);
+  isa_v2_MotionCommand command = motion(isa_v2_MOTION_SINE);
   command.centre_position_m = centre_position_m;
   command.amplitude_m = amplitude_m;
   command.frequency_Hz = frequency_Hz;
@@ -53,10 +53,10 @@ isa_v1_MotionCommand sine(double centre_position_m, double amplitude_m, double f
   return command;
 }
 
-isa_v1_MotionCommand sweep(double centre_position_m, double amplitude_m, double start_frequency_Hz,
+isa_v2_MotionCommand sweep(double centre_position_m, double amplitude_m, double start_frequency_Hz,
                            double stop_frequency_Hz, std::uint32_t frequency_count,
                            std::uint32_t settle_cycles, std::uint32_t measure_cycles) {
-  isa_v1_MotionCommand command = motion(isa_v1_MOTION_SWEEP);
+  isa_v2_MotionCommand command = motion(isa_v2_MOTION_SWEEP);
   command.centre_position_m = centre_position_m;
   command.amplitude_m = amplitude_m;
   command.start_frequency_Hz = start_frequency_Hz;
@@ -67,13 +67,13 @@ isa_v1_MotionCommand sweep(double centre_position_m, double amplitude_m, double 
   return command;
 }
 
-isa_v1_MotionCommand stop() {
-  return motion(isa_v1_MOTION_STOP);
+isa_v2_MotionCommand stop() {
+  return motion(isa_v2_MOTION_STOP);
 }
 
-double expected_duration_s(const isa_v1_MotionCommand& command) {
-  if (command.kind == isa_v1_MOTION_SINE) return std::max(0.0, command.duration_s);
-  if (command.kind != isa_v1_MOTION_SWEEP || command.frequency_count < 2 ||
+double expected_duration_s(const isa_v2_MotionCommand& command) {
+  if (command.kind == isa_v2_MOTION_SINE) return std::max(0.0, command.duration_s);
+  if (command.kind != isa_v2_MOTION_SWEEP || command.frequency_count < 2 ||
       !(command.start_frequency_Hz > 0.0) || !(command.stop_frequency_Hz > 0.0))
     return 0.0;
   const double cycles = static_cast<double>(command.settle_cycles + command.measure_cycles);
@@ -86,24 +86,24 @@ double expected_duration_s(const isa_v1_MotionCommand& command) {
   return total_s;
 }
 
-MotionResult to_result(const isa_v1_MotionResult& sample) {
+MotionResult to_result(const isa_v2_MotionResult& sample) {
   MotionResult result;
   result.code = sample.code;
   result.reason = text_of(sample.reason);
   for (std::uint32_t i = 0; i < sample.sweep._length; ++i) {
-    const isa_v1_SweepPoint& p = sample.sweep._buffer[i];
+    const isa_v2_SweepPoint& p = sample.sweep._buffer[i];
     result.sweep.push_back({p.frequency_Hz, p.gain, p.phase_rad});
   }
   return result;
 }
 
-PendingMotion Client::start_motion(std::uint32_t actuator_id, const isa_v1_MotionCommand& command,
+PendingMotion Client::start_motion(std::uint32_t actuator_id, const isa_v2_MotionCommand& command,
                                    std::chrono::nanoseconds timeout) {
   const Clock::time_point deadline = Clock::now() + timeout;
   impl_->require_actuator(actuator_id, deadline);
   MotionChannel& channel = impl_->motion_channel;
   channel.connect(deadline);
-  isa_v1_MotionCommand request = command;
+  isa_v2_MotionCommand request = command;
   request.actuator_id = actuator_id;
   request.client_id = impl_->client_id;
   request.request_id = next_request_id();
@@ -143,7 +143,7 @@ MotionResult Client::wait_motion(PendingMotion& pending, std::chrono::nanosecond
   return *pending.end;
 }
 
-MotionResult Client::run_motion(std::uint32_t actuator_id, const isa_v1_MotionCommand& command,
+MotionResult Client::run_motion(std::uint32_t actuator_id, const isa_v2_MotionCommand& command,
                                 std::chrono::nanoseconds accept_timeout,
                                 std::chrono::nanoseconds end_timeout) {
   PendingMotion pending = start_motion(actuator_id, command, accept_timeout);

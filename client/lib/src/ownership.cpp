@@ -13,9 +13,9 @@ namespace isa::client {
 
 namespace {
 
-std::optional<OwnershipResult> answer_from(const isa_v1_OwnershipStatus& status,
+std::optional<OwnershipResult> answer_from(const isa_v2_OwnershipStatus& status,
                                            std::uint64_t client_id, std::uint64_t request_id,
-                                           isa_v1_OwnershipAction action) {
+                                           isa_v2_OwnershipAction action) {
   OwnershipResult result;
   result.owner_client_id = status.owner_client_id;
   result.owner_name = text_of(status.owner_name);
@@ -25,8 +25,8 @@ std::optional<OwnershipResult> answer_from(const isa_v1_OwnershipStatus& status,
     return result;
   }
   const bool ours = status.owner_client_id == client_id;
-  if (action == isa_v1_OWNERSHIP_CLAIM ? ours : !ours) {
-    result.code = isa_v1_RESULT_ACCEPTED;
+  if (action == isa_v2_OWNERSHIP_CLAIM ? ours : !ours) {
+    result.code = isa_v2_RESULT_ACCEPTED;
     return result;
   }
   return std::nullopt;
@@ -34,10 +34,10 @@ std::optional<OwnershipResult> answer_from(const isa_v1_OwnershipStatus& status,
 
 }  // namespace
 
-std::vector<isa_v1_OwnershipStatus> Client::Impl::take_ownerships() {
-  std::vector<isa_v1_OwnershipStatus> arrived;
+std::vector<isa_v2_OwnershipStatus> Client::Impl::take_ownerships() {
+  std::vector<isa_v2_OwnershipStatus> arrived;
   while (ownership_reader.take() > 0) {
-    ownership_reader.for_each_valid([&](const isa_v1_OwnershipStatus& s, const dds_sample_info_t&) {
+    ownership_reader.for_each_valid([&](const isa_v2_OwnershipStatus& s, const dds_sample_info_t&) {
       ownerships[s.actuator_id] = s;
       arrived.push_back(s);
     });
@@ -47,20 +47,20 @@ std::vector<isa_v1_OwnershipStatus> Client::Impl::take_ownerships() {
 }
 
 OwnershipResult Client::Impl::ownership_request(std::uint32_t actuator_id,
-                                                isa_v1_OwnershipAction action,
+                                                isa_v2_OwnershipAction action,
                                                 std::chrono::nanoseconds timeout) {
   const Clock::time_point deadline = Clock::now() + timeout;
   require_actuator(actuator_id, deadline);
   if (!ownership_writer) {
-    ownership_request_topic = std::make_unique<idl::Topic<isa_v1_OwnershipRequest>>(participant);
-    ownership_writer = std::make_unique<idl::Writer<isa_v1_OwnershipRequest>>(
+    ownership_request_topic = std::make_unique<idl::Topic<isa_v2_OwnershipRequest>>(participant);
+    ownership_writer = std::make_unique<idl::Writer<isa_v2_OwnershipRequest>>(
         participant, *ownership_request_topic);
   }
   if (!ownership_writer->wait_for_readers(1, remaining_ns(deadline)))
-    throw TimeoutError("no service reads isa/v1/ownership_request on this domain");
+    throw TimeoutError("no service reads isa/v2/ownership_request on this domain");
   take_ownerships();  // what arrived before the request cannot answer it
 
-  isa_v1_OwnershipRequest request{};
+  isa_v2_OwnershipRequest request{};
   request.actuator_id = actuator_id;
   request.client_id = client_id;
   request.request_id = ++last_request_id;
@@ -68,25 +68,25 @@ OwnershipResult Client::Impl::ownership_request(std::uint32_t actuator_id,
   idl::copy_text(request.client_name, name);
   const dds_return_t rc = ownership_writer->write(request);
   if (rc < 0)
-    throw ClientError(std::string("writing isa/v1/ownership_request: ") + idl::error_text(rc));
+    throw ClientError(std::string("writing isa/v2/ownership_request: ") + idl::error_text(rc));
 
   for (;;) {
-    for (const isa_v1_OwnershipStatus& status : take_ownerships()) {
+    for (const isa_v2_OwnershipStatus& status : take_ownerships()) {
       if (status.actuator_id != actuator_id) continue;
       if (auto answer = answer_from(status, client_id, request.request_id, action)) return *answer;
     }
     if (!ownership_wait.wait_until(deadline))
-      throw no_answer(action == isa_v1_OWNERSHIP_CLAIM ? "claim" : "release", request.request_id,
+      throw no_answer(action == isa_v2_OWNERSHIP_CLAIM ? "claim" : "release", request.request_id,
                       timeout);
   }
 }
 
 OwnershipResult Client::claim(std::uint32_t actuator_id, std::chrono::nanoseconds timeout) {
-  return impl_->ownership_request(actuator_id, isa_v1_OWNERSHIP_CLAIM, timeout);
+  return impl_->ownership_request(actuator_id, isa_v2_OWNERSHIP_CLAIM, timeout);
 }
 
 OwnershipResult Client::release(std::uint32_t actuator_id, std::chrono::nanoseconds timeout) {
-  return impl_->ownership_request(actuator_id, isa_v1_OWNERSHIP_RELEASE, timeout);
+  return impl_->ownership_request(actuator_id, isa_v2_OWNERSHIP_RELEASE, timeout);
 }
 
 }  // namespace isa::client

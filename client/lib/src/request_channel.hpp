@@ -50,8 +50,8 @@ class RequestChannel {
   // TimeoutError naming the topic if none does by `deadline`.
   void connect(Clock::time_point deadline) {
     if (connected_) return;
-    const char* request_topic = idl::qos_profile(idl::TopicTraits<Request>::kTopic).name;
-    const char* result_topic = idl::qos_profile(idl::TopicTraits<Sample>::kTopic).name;
+    const char* request_topic = idl::profile_of<Request>().name;
+    const char* result_topic = idl::profile_of<Sample>().name;
     if (!writer_.wait_for_readers(1, remaining_ns(deadline)))
       throw TimeoutError(std::string("no service reads ") + request_topic +
                          " on this domain (is isa-service running?)");
@@ -63,8 +63,7 @@ class RequestChannel {
   void send(const Request& request) {
     const dds_return_t rc = writer_.write(request);
     if (rc < 0)
-      throw ClientError(std::string("writing ") +
-                        idl::qos_profile(idl::TopicTraits<Request>::kTopic).name + ": " +
+      throw ClientError(std::string("writing ") + idl::profile_of<Request>().name + ": " +
                         idl::error_text(rc));
   }
 
@@ -73,7 +72,7 @@ class RequestChannel {
     while (reader_.take() > 0) {
       reader_.for_each_valid([&](const Sample& sample, const dds_sample_info_t&) {
         if (!addressed_to(sample, client_id_)) return;
-        if (sample.code == isa_v1_RESULT_REJECTED_UNKNOWN_ACTUATOR) {
+        if (sample.code == isa_v2_RESULT_REJECTED_UNKNOWN_ACTUATOR) {
           not_hosted_.emplace(sample.request_id, convert_(sample));
         } else {
           received_[sample.request_id].push_back(convert_(sample));

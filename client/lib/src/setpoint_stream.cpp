@@ -13,7 +13,7 @@ bool SetpointStream::wait_for_service(std::chrono::nanoseconds timeout) const {
 }
 
 dds_return_t SetpointStream::send(const SetpointSample& sample) {
-  isa_v1_Setpoint setpoint{};
+  isa_v2_Setpoint setpoint{};
   setpoint.actuator_id = actuator_id_;
   setpoint.client_id = client_id_;
   setpoint.sequence_number = ++sequence_number_;

@@ -23,12 +23,12 @@ struct TelemetrySubscription::Impl {
            std::find(actuator_ids.begin(), actuator_ids.end(), actuator_id) != actuator_ids.end();
   }
 
-  idl::Topic<isa_v1_Telemetry> topic;
-  idl::Reader<isa_v1_Telemetry> reader;
+  idl::Topic<isa_v2_Telemetry> topic;
+  idl::Reader<isa_v2_Telemetry> reader;
   idl::GuardCondition guard;
   ReaderWait wait;
   std::vector<std::uint32_t> actuator_ids;
-  std::vector<isa_v1_Telemetry> selected;
+  std::vector<isa_v2_Telemetry> selected;
 };
 
 TelemetrySubscription::TelemetrySubscription(const Client& client,
@@ -55,12 +55,12 @@ bool TelemetrySubscription::interrupted() const {
   return impl_->guard.triggered();
 }
 
-std::span<const isa_v1_Telemetry> TelemetrySubscription::take() {
+std::span<const isa_v2_Telemetry> TelemetrySubscription::take() {
   Impl& s = *impl_;
   s.selected.clear();
   // A full batch of unselected actuators' samples says nothing about what is still waiting.
   while (s.selected.empty() && s.reader.take() > 0) {
-    s.reader.for_each_valid([&](const isa_v1_Telemetry& t, const dds_sample_info_t&) {
+    s.reader.for_each_valid([&](const isa_v2_Telemetry& t, const dds_sample_info_t&) {
       if (s.wanted(t.actuator_id)) s.selected.push_back(t);
     });
     if (s.reader.count() < s.reader.capacity()) break;

@@ -27,17 +27,17 @@ struct FaultName {
   std::string_view name;
 };
 constexpr std::array<FaultName, 11> kFaults{{
-    {isa_v1_FAULT_FOLLOWING_ERROR, "following_error"},
-    {isa_v1_FAULT_SUPPLY_PRESSURE_LOSS, "supply_pressure_loss"},
-    {isa_v1_FAULT_POSITION_SENSOR, "position_sensor"},
-    {isa_v1_FAULT_SPOOL_SENSOR, "spool_sensor"},
-    {isa_v1_FAULT_FORCE_SENSOR, "force_sensor"},
-    {isa_v1_FAULT_PRESSURE_SENSOR, "pressure_sensor"},
-    {isa_v1_FAULT_HARD_STROKE_LIMIT, "hard_stroke_limit"},
-    {isa_v1_FAULT_ESTIMATOR_DIVERGED, "estimator_diverged"},
-    {isa_v1_FAULT_CONTROLLER_OUTPUT, "controller_output"},
-    {isa_v1_FAULT_BACKEND_LINK, "backend_link"},
-    {isa_v1_FAULT_RT_OVERRUN, "rt_overrun"},
+    {isa_v2_FAULT_FOLLOWING_ERROR, "following_error"},
+    {isa_v2_FAULT_SUPPLY_PRESSURE_LOSS, "supply_pressure_loss"},
+    {isa_v2_FAULT_POSITION_SENSOR, "position_sensor"},
+    {isa_v2_FAULT_SPOOL_SENSOR, "spool_sensor"},
+    {isa_v2_FAULT_FORCE_SENSOR, "force_sensor"},
+    {isa_v2_FAULT_PRESSURE_SENSOR, "pressure_sensor"},
+    {isa_v2_FAULT_HARD_STROKE_LIMIT, "hard_stroke_limit"},
+    {isa_v2_FAULT_ESTIMATOR_DIVERGED, "estimator_diverged"},
+    {isa_v2_FAULT_CONTROLLER_OUTPUT, "controller_output"},
+    {isa_v2_FAULT_BACKEND_LINK, "backend_link"},
+    {isa_v2_FAULT_RT_OVERRUN, "rt_overrun"},
 }};
 
 template <std::size_t N>
@@ -57,36 +57,36 @@ std::optional<Enum> parse(const std::array<std::string_view, N>& names, std::str
 
 }  // namespace
 
-std::string to_text(isa_v1_ResultCode code) {
+std::string to_text(isa_v2_ResultCode code) {
   return name_of(kResultCodes, code);
 }
-std::string to_text(isa_v1_ActuatorState state) {
+std::string to_text(isa_v2_ActuatorState state) {
   return name_of(kStates, state);
 }
-std::string to_text(isa_v1_StateCommandKind command) {
+std::string to_text(isa_v2_StateCommandKind command) {
   return name_of(kStateCommands, command);
 }
-std::string to_text(isa_v1_MotionKind kind) {
+std::string to_text(isa_v2_MotionKind kind) {
   return name_of(kMotionKinds, kind);
 }
-std::string to_text(isa_v1_ControllerKind kind) {
+std::string to_text(isa_v2_ControllerKind kind) {
   return name_of(kControllerKinds, kind);
 }
-std::string to_text(isa_v1_DemandSource source) {
+std::string to_text(isa_v2_DemandSource source) {
   return name_of(kDemandSources, source);
 }
-std::string to_text(isa_v1_BackendKind backend) {
+std::string to_text(isa_v2_BackendKind backend) {
   return name_of(kBackends, backend);
 }
 
-std::optional<isa_v1_StateCommandKind> parse_state_command(std::string_view text) {
-  return parse<isa_v1_StateCommandKind>(kStateCommands, text);
+std::optional<isa_v2_StateCommandKind> parse_state_command(std::string_view text) {
+  return parse<isa_v2_StateCommandKind>(kStateCommands, text);
 }
-std::optional<isa_v1_ControllerKind> parse_controller_kind(std::string_view text) {
-  return parse<isa_v1_ControllerKind>(kControllerKinds, text);
+std::optional<isa_v2_ControllerKind> parse_controller_kind(std::string_view text) {
+  return parse<isa_v2_ControllerKind>(kControllerKinds, text);
 }
-std::optional<isa_v1_DemandSource> parse_demand_source(std::string_view text) {
-  return parse<isa_v1_DemandSource>(kDemandSources, text);
+std::optional<isa_v2_DemandSource> parse_demand_source(std::string_view text) {
+  return parse<isa_v2_DemandSource>(kDemandSources, text);
 }
 
 std::string fault_text(std::uint32_t fault_bits) {

@@ -5,8 +5,8 @@
 
 namespace isa::client {
 
-isa_v1_TuningRequest tuning_from(const isa_v1_Status& status) {
-  isa_v1_TuningRequest request{};
+isa_v2_TuningRequest tuning_from(const isa_v2_Status& status) {
+  isa_v2_TuningRequest request{};
   request.actuator_id = status.actuator_id;
   request.controller_kind = status.controller_kind;
   request.demand_source = status.demand_source;
@@ -17,20 +17,20 @@ isa_v1_TuningRequest tuning_from(const isa_v1_Status& status) {
   return request;
 }
 
-TuningResult to_result(const isa_v1_TuningResult& sample) {
+TuningResult to_result(const isa_v2_TuningResult& sample) {
   TuningResult result;
   result.code = sample.code;
   result.reason = text_of(sample.reason);
   return result;
 }
 
-TuningResult Client::tune(std::uint32_t actuator_id, const isa_v1_TuningRequest& tuning,
+TuningResult Client::tune(std::uint32_t actuator_id, const isa_v2_TuningRequest& tuning,
                           std::chrono::nanoseconds timeout) {
   const Clock::time_point deadline = Clock::now() + timeout;
   impl_->require_actuator(actuator_id, deadline);
   TuningChannel& channel = impl_->tuning_channel;
   channel.connect(deadline);
-  isa_v1_TuningRequest request = tuning;
+  isa_v2_TuningRequest request = tuning;
   request.actuator_id = actuator_id;
   request.client_id = impl_->client_id;
   request.request_id = next_request_id();

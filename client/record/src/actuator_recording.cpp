@@ -9,7 +9,7 @@ ActuatorRecording::ActuatorRecording(std::uint32_t actuator_id, const RecordingO
   waiting_.reserve(kMaxWaitingSamples);
 }
 
-void ActuatorRecording::on_status(const isa_v1_Status& status, std::int64_t now_ns) {
+void ActuatorRecording::on_status(const isa_v2_Status& status, std::int64_t now_ns) {
   status_ = status;
   // The next row opens a file whose header states the new provenance.
   if (file_ && !(file_status_ && same_provenance(*file_status_, status))) {
@@ -19,7 +19,7 @@ void ActuatorRecording::on_status(const isa_v1_Status& status, std::int64_t now_
   if (!waiting_.empty()) write_waiting(now_ns);
 }
 
-void ActuatorRecording::on_telemetry(const isa_v1_Telemetry& sample, std::int64_t now_ns) {
+void ActuatorRecording::on_telemetry(const isa_v2_Telemetry& sample, std::int64_t now_ns) {
   if (file_ || status_) {
     write(sample, now_ns);
     return;
@@ -60,11 +60,11 @@ void ActuatorRecording::open_next_file(std::int64_t now_ns) {
 }
 
 void ActuatorRecording::write_waiting(std::int64_t now_ns) {
-  for (const isa_v1_Telemetry& sample : waiting_) write(sample, now_ns);
+  for (const isa_v2_Telemetry& sample : waiting_) write(sample, now_ns);
   waiting_.clear();
 }
 
-void ActuatorRecording::write(const isa_v1_Telemetry& sample, std::int64_t now_ns) {
+void ActuatorRecording::write(const isa_v2_Telemetry& sample, std::int64_t now_ns) {
   const std::string_view row = format_row(sample, row_);
   if (!file_ || rotation_due(row.size(), now_ns)) open_next_file(now_ns);
   file_->append_row(row, now_ns);

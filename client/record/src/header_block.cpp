@@ -18,33 +18,33 @@ std::string shortest(double value) {
   return std::string(text, result.ptr);
 }
 
-const char* controller_name(isa_v1_ControllerKind kind) {
+const char* controller_name(isa_v2_ControllerKind kind) {
   switch (kind) {
-    case isa_v1_CONTROLLER_SLIDING_MODE:
+    case isa_v2_CONTROLLER_SLIDING_MODE:
       return "sliding_mode";
-    case isa_v1_CONTROLLER_LINEAR:
+    case isa_v2_CONTROLLER_LINEAR:
       return "linear";
   }
   return "?";
 }
 
-const char* demand_source_name(isa_v1_DemandSource source) {
+const char* demand_source_name(isa_v2_DemandSource source) {
   switch (source) {
-    case isa_v1_DEMAND_RAW:
+    case isa_v2_DEMAND_RAW:
       return "raw";
-    case isa_v1_DEMAND_LINEAR_FILTER:
+    case isa_v2_DEMAND_LINEAR_FILTER:
       return "linear_filter";
-    case isa_v1_DEMAND_CONSTRAINED_TRAJECTORY:
+    case isa_v2_DEMAND_CONSTRAINED_TRAJECTORY:
       return "constrained_trajectory";
   }
   return "?";
 }
 
-const char* backend_name(isa_v1_BackendKind backend) {
+const char* backend_name(isa_v2_BackendKind backend) {
   switch (backend) {
-    case isa_v1_BACKEND_SIMULATED:
+    case isa_v2_BACKEND_SIMULATED:
       return "simulated";
-    case isa_v1_BACKEND_HARDWARE:
+    case isa_v2_BACKEND_HARDWARE:
       return "hardware";
   }
   return "?";
@@ -84,9 +84,9 @@ void legend(Block& block) {
 // The provenance and tuning lines: key and how to read it from Status.
 struct ProvenanceField {
   const char* key;
-  std::string (*value)(const isa_v1_Status& status);
+  std::string (*value)(const isa_v2_Status& status);
 };
-using S = isa_v1_Status;
+using S = isa_v2_Status;
 constexpr ProvenanceField kProvenance[] = {
     {"actuator_name", [](const S& s) { return std::string(s.actuator_name); }},
     {"service_version", [](const S& s) { return std::string(s.service_version); }},
@@ -107,12 +107,12 @@ constexpr ProvenanceField kProvenance[] = {
 
 }  // namespace
 
-std::string header_block(std::uint32_t actuator_id, const std::optional<isa_v1_Status>& status,
+std::string header_block(std::uint32_t actuator_id, const std::optional<isa_v2_Status>& status,
                          const RecordingInfo& info, unsigned file_index) {
   Block block;
   block.line("format", kFormat);
   block.line("columns",
-             "one row per Telemetry sample (idl/isa.idl, isa::v1::Telemetry) in arrival order; "
+             "one row per Telemetry sample (idl/isa_v2.idl, isa::v2::Telemetry) in arrival order; "
              "header \"name [unit]\", SI units; - dimensionless, id, count, enum and bits as "
              "listed below");
   block.line("recorder_version", info.recorder_version);
@@ -126,7 +126,7 @@ std::string header_block(std::uint32_t actuator_id, const std::optional<isa_v1_S
   return std::move(block.text());
 }
 
-bool same_provenance(const isa_v1_Status& a, const isa_v1_Status& b) {
+bool same_provenance(const isa_v2_Status& a, const isa_v2_Status& b) {
   auto same_text = [](const char* x, const char* y) { return std::strcmp(x, y) == 0; };
   return same_text(a.actuator_name, b.actuator_name) &&
          same_text(a.service_version, b.service_version) &&

@@ -184,7 +184,7 @@ int main(int argc, char** argv) {
       for (const isa::client::ActuatorInfo& actuator : client.actuators())
         recorder.on_status(actuator.status, now_ns());
       for (auto batch = telemetry.take(); !batch.empty(); batch = telemetry.take())
-        for (const isa_v1_Telemetry& sample : batch) recorder.on_telemetry(sample, now_ns());
+        for (const isa_v2_Telemetry& sample : batch) recorder.on_telemetry(sample, now_ns());
       recorder.poll(now_ns());
     };
     for (std::int64_t now = start_ns; !signal_waiter.signalled() && now < end_ns; now = now_ns()) {

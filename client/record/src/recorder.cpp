@@ -7,11 +7,11 @@ namespace isa::record {
 Recorder::Recorder(RecordingOptions options, std::set<std::uint32_t> actuators)
     : options_(std::move(options)), actuators_(std::move(actuators)) {}
 
-void Recorder::on_status(const isa_v1_Status& status, std::int64_t now_ns) {
+void Recorder::on_status(const isa_v2_Status& status, std::int64_t now_ns) {
   if (ActuatorRecording* r = recording(status.actuator_id)) r->on_status(status, now_ns);
 }
 
-void Recorder::on_telemetry(const isa_v1_Telemetry& sample, std::int64_t now_ns) {
+void Recorder::on_telemetry(const isa_v2_Telemetry& sample, std::int64_t now_ns) {
   if (ActuatorRecording* r = recording(sample.actuator_id)) r->on_telemetry(sample, now_ns);
 }
 

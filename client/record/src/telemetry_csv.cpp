@@ -6,7 +6,7 @@ namespace {
 // One column: the IDL field, its name without the unit suffix, its unit.
 #define ISA_COLUMN(field, name, unit)                                                \
   Column {                                                                           \
-    name, unit, [](const isa_v1_Telemetry& t, RowBuilder& row) { row.add(t.field); } \
+    name, unit, [](const isa_v2_Telemetry& t, RowBuilder& row) { row.add(t.field); } \
   }
 
 // clang-format off
@@ -67,7 +67,7 @@ std::string header_row() {
   return row;
 }
 
-std::string_view format_row(const isa_v1_Telemetry& sample, RowBuilder& row) {
+std::string_view format_row(const isa_v2_Telemetry& sample, RowBuilder& row) {
   row.clear();
   for (const Column& column : kColumns) column.append(sample, row);
   return row.finish();

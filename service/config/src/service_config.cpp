@@ -260,6 +260,7 @@ ActuatorConfig load_actuator(const YAML::Node& node, std::size_t index, const st
 
 void DdsOptions::describe(FieldVisitor& v) {
   v.integer("domain_id", domain_id, {0.0, 232.0});
+  v.flag("publish_v1", publish_v1);
 }
 
 void RtOptions::describe(FieldVisitor& v) {

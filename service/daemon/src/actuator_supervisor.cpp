@@ -22,8 +22,8 @@ constexpr std::int64_t kSetpointTimeWindow_ns = 10'000'000'000;
 using idl::copy_text;
 using rt::monotonic_now_ns;
 
-isa_v1_ActuatorState to_idl(service::State state) {
-  return static_cast<isa_v1_ActuatorState>(state);
+isa_v2_ActuatorState to_idl(service::State state) {
+  return static_cast<isa_v2_ActuatorState>(state);
 }
 
 ActiveTuning initial_tuning(const Actuator& actuator) {
@@ -64,15 +64,15 @@ void ActuatorSupervisor::handle(service::Event event) {
   apply(machine_.handle(event));
 }
 
-isa_v1_StateCommandResult ActuatorSupervisor::on_state_command(const isa_v1_StateCommand& command) {
-  isa_v1_StateCommandResult r{};
+isa_v2_StateCommandResult ActuatorSupervisor::on_state_command(const isa_v2_StateCommand& command) {
+  isa_v2_StateCommandResult r{};
   r.actuator_id = command.actuator_id;
   r.client_id = command.client_id;
   r.request_id = command.request_id;
   r.state_before = r.state_after = to_idl(machine_.state());
   const auto kind = static_cast<unsigned>(command.command);
   if (kind >= service::kCommandCount) {
-    r.code = isa_v1_RESULT_REJECTED_INVALID;
+    r.code = isa_v2_RESULT_REJECTED_INVALID;
     copy_text(r.reason, "command = " + std::to_string(kind) + " is not a StateCommandKind [0, " +
                             std::to_string(service::kCommandCount - 1) + "]");
     return r;
@@ -84,15 +84,15 @@ isa_v1_StateCommandResult ActuatorSupervisor::on_state_command(const isa_v1_Stat
     return r;
   }
   const service::Transition t = machine_.command(static_cast<service::Command>(kind));
-  r.code = t.rejected() ? isa_v1_RESULT_REJECTED_STATE : isa_v1_RESULT_ACCEPTED;
+  r.code = t.rejected() ? isa_v2_RESULT_REJECTED_STATE : isa_v2_RESULT_ACCEPTED;
   r.state_after = to_idl(t.rejected() ? t.from : t.to);
   copy_text(r.reason, service::to_string(t.reason));
   apply(t);
   return r;
 }
 
-isa_v1_TuningResult ActuatorSupervisor::on_tuning(const isa_v1_TuningRequest& request) {
-  isa_v1_TuningResult r{};
+isa_v2_TuningResult ActuatorSupervisor::on_tuning(const isa_v2_TuningRequest& request) {
+  isa_v2_TuningResult r{};
   r.actuator_id = request.actuator_id;
   r.client_id = request.client_id;
   r.request_id = request.request_id;
@@ -111,18 +111,18 @@ isa_v1_TuningResult ActuatorSupervisor::on_tuning(const isa_v1_TuningRequest& re
   return r;
 }
 
-isa_v1_OwnershipStatus ActuatorSupervisor::on_ownership(const isa_v1_OwnershipRequest& request,
+isa_v2_OwnershipStatus ActuatorSupervisor::on_ownership(const isa_v2_OwnershipRequest& request,
                                                         std::uint64_t instance) {
   const std::uint64_t owner_before = gate_.owner();
   switch (request.action) {
-    case isa_v1_OWNERSHIP_CLAIM:
+    case isa_v2_OWNERSHIP_CLAIM:
       last_ownership_verdict_ = gate_.claim(request.client_id, request.client_name, instance);
       break;
-    case isa_v1_OWNERSHIP_RELEASE:
+    case isa_v2_OWNERSHIP_RELEASE:
       last_ownership_verdict_ = gate_.release(request.client_id);
       break;
     default:
-      last_ownership_verdict_ = {isa_v1_RESULT_REJECTED_INVALID,
+      last_ownership_verdict_ = {isa_v2_RESULT_REJECTED_INVALID,
                                  "action = " + std::to_string(static_cast<int>(request.action)) +
                                      " is not an OwnershipAction [0, 1]"};
   }
@@ -136,12 +136,12 @@ isa_v1_OwnershipStatus ActuatorSupervisor::on_ownership(const isa_v1_OwnershipRe
   return ownership_status();
 }
 
-std::optional<isa_v1_OwnershipStatus> ActuatorSupervisor::on_instance_lost(std::uint64_t instance) {
+std::optional<isa_v2_OwnershipStatus> ActuatorSupervisor::on_instance_lost(std::uint64_t instance) {
   const std::uint64_t owner = gate_.owner();
   if (!gate_.instance_lost(instance)) return std::nullopt;
   last_ownership_client_ = owner;
   last_ownership_request_ = 0;
-  last_ownership_verdict_ = {isa_v1_RESULT_ACCEPTED,
+  last_ownership_verdict_ = {isa_v2_RESULT_ACCEPTED,
                              "owner gone (released, disposed or liveliness lost)"};
   spdlog::warn("actuator {}: owner client {} gone: command rights free", id(), owner);
   status_changed_ = true;
@@ -149,7 +149,7 @@ std::optional<isa_v1_OwnershipStatus> ActuatorSupervisor::on_instance_lost(std::
   return ownership_status();
 }
 
-std::optional<std::string> ActuatorSupervisor::on_setpoint(const isa_v1_Setpoint& sp) {
+std::optional<std::string> ActuatorSupervisor::on_setpoint(const isa_v2_Setpoint& sp) {
   std::optional<std::string> rejected = check_setpoint(sp);
   if (rejected) {
     ++rejected_setpoints_;
@@ -161,7 +161,7 @@ std::optional<std::string> ActuatorSupervisor::on_setpoint(const isa_v1_Setpoint
   return rejected;
 }
 
-std::optional<std::string> ActuatorSupervisor::check_setpoint(const isa_v1_Setpoint& sp) {
+std::optional<std::string> ActuatorSupervisor::check_setpoint(const isa_v2_Setpoint& sp) {
   const service::SoftLimits& limits = actuator_.config().soft_limits;
   if (!std::isfinite(sp.position_m) || sp.position_m < limits.min_position_m ||
       sp.position_m > limits.max_position_m) {
@@ -174,7 +174,7 @@ std::optional<std::string> ActuatorSupervisor::check_setpoint(const isa_v1_Setpo
     return "feed-forward velocity_m_s / acceleration_m_s2 is not finite";
   }
   const Verdict verdict = gate_.admit(sp.client_id, RequestTopic::kSetpoint, sp.sequence_number);
-  if (verdict.code == isa_v1_RESULT_REJECTED_DUPLICATE) return std::nullopt;
+  if (verdict.code == isa_v2_RESULT_REJECTED_DUPLICATE) return std::nullopt;
   if (!verdict.accepted()) return verdict.reason;
   if (!service::tracking(machine_.state())) {
     return "the actuator is " + std::string(service::to_string(machine_.state())) +
@@ -193,7 +193,7 @@ std::optional<std::string> ActuatorSupervisor::check_setpoint(const isa_v1_Setpo
   return std::nullopt;
 }
 
-const isa_v1_MotionResult& MotionReply::bind() {
+const isa_v2_MotionResult& MotionReply::bind() {
   message.sweep._buffer = sweep.empty() ? nullptr : sweep.data();
   message.sweep._length = static_cast<std::uint32_t>(sweep.size());
   message.sweep._maximum = message.sweep._length;
@@ -201,9 +201,9 @@ const isa_v1_MotionResult& MotionReply::bind() {
   return message;
 }
 
-MotionReply ActuatorSupervisor::on_motion(const isa_v1_MotionCommand& c) {
+MotionReply ActuatorSupervisor::on_motion(const isa_v2_MotionCommand& c) {
   MotionReply reply;
-  isa_v1_MotionResult& r = reply.message;
+  isa_v2_MotionResult& r = reply.message;
   r.actuator_id = c.actuator_id;
   r.client_id = c.client_id;
   r.request_id = c.request_id;
@@ -214,7 +214,7 @@ MotionReply ActuatorSupervisor::on_motion(const isa_v1_MotionCommand& c) {
     return reply;
   }
   if (!service::tracking(machine_.state())) {
-    r.code = isa_v1_RESULT_REJECTED_STATE;
+    r.code = isa_v2_RESULT_REJECTED_STATE;
     copy_text(r.reason, "motion commands run in ACTIVE; the actuator is " +
                             std::string(service::to_string(machine_.state())));
     return reply;
@@ -235,19 +235,19 @@ MotionReply ActuatorSupervisor::on_motion(const isa_v1_MotionCommand& c) {
                                 c.settle_cycles,
                                 c.measure_cycles};
   if (const std::optional<std::string> problem = motion::validate(spec, motion_bounds_)) {
-    r.code = isa_v1_RESULT_REJECTED_INVALID;
+    r.code = isa_v2_RESULT_REJECTED_INVALID;
     copy_text(r.reason, *problem);
     return reply;
   }
   const std::uint64_t tag = ++motion_tag_;
   if (!actuator_.motion_in.try_push(MotionRequest{spec, tag, epoch_})) {
-    r.code = isa_v1_RESULT_REJECTED_BUSY;
+    r.code = isa_v2_RESULT_REJECTED_BUSY;
     copy_text(r.reason, "the RT side has 16 motion commands queued: retry");
     return reply;
   }
   pending_motions_.push_back({tag, c.client_id, c.request_id});
   watchdog_armed_ = false;  // the service generates the demand now, not a stream
-  r.code = isa_v1_RESULT_ACCEPTED;
+  r.code = isa_v2_RESULT_ACCEPTED;
   copy_text(r.reason, "motion queued");
   return reply;
 }
@@ -262,15 +262,15 @@ void ActuatorSupervisor::collect_motion_updates() {
                                       [&](const PendingMotion& p) { return p.tag == update.tag; });
     if (pending == pending_motions_.end()) continue;
     MotionReply reply;
-    isa_v1_MotionResult& r = reply.message;
+    isa_v2_MotionResult& r = reply.message;
     r.actuator_id = id();
     r.client_id = pending->client_id;
     r.request_id = pending->request_id;
-    r.code = update.phase == motion::MotionPhase::kCompleted ? isa_v1_RESULT_COMPLETED
-                                                             : isa_v1_RESULT_ABORTED;
+    r.code = update.phase == motion::MotionPhase::kCompleted ? isa_v2_RESULT_COMPLETED
+                                                             : isa_v2_RESULT_ABORTED;
     copy_text(r.reason, update.reason);
     const SweepResult& sweep = actuator_.sweep_out.read();
-    if (r.code == isa_v1_RESULT_COMPLETED && sweep.tag == update.tag) {
+    if (r.code == isa_v2_RESULT_COMPLETED && sweep.tag == update.tag) {
       for (std::uint32_t i = 0; i < sweep.count; ++i) {
         const motion::SweepPoint& p = sweep.points[i];
         reply.sweep.push_back({p.frequency_Hz, p.gain, p.phase_rad});
@@ -321,7 +321,7 @@ void ActuatorSupervisor::poll() {
   }
 }
 
-void ActuatorSupervisor::fill_status(isa_v1_Status& st) const {
+void ActuatorSupervisor::fill_status(isa_v2_Status& st) const {
   const service::ActuatorConfig& c = actuator_.config();
   st.actuator_id = c.id;
   copy_text(st.actuator_name, c.name);
@@ -341,18 +341,18 @@ void ActuatorSupervisor::fill_status(isa_v1_Status& st) const {
   copy_text(st.last_setpoint_rejection, last_setpoint_rejection_);
   st.owner_client_id = gate_.owner();
   copy_text(st.owner_name, gate_.owner_name());
-  st.controller_kind = static_cast<isa_v1_ControllerKind>(tuning_.controller);
-  st.demand_source = static_cast<isa_v1_DemandSource>(tuning_.demand_source);
+  st.controller_kind = static_cast<isa_v2_ControllerKind>(tuning_.controller);
+  st.demand_source = static_cast<isa_v2_DemandSource>(tuning_.demand_source);
   to_idl(tuning_.smc, st.smc);
   to_idl(tuning_.linear, st.linear);
-  st.backend = static_cast<isa_v1_BackendKind>(c.backend);
+  st.backend = static_cast<isa_v2_BackendKind>(c.backend);
   copy_text(st.service_version, ISA_VERSION);
   copy_text(st.git_revision, ISA_GIT_REVISION);
   copy_text(st.plant_parameter_file, c.plant_parameter_file);
 }
 
-isa_v1_OwnershipStatus ActuatorSupervisor::ownership_status() const {
-  isa_v1_OwnershipStatus s{};
+isa_v2_OwnershipStatus ActuatorSupervisor::ownership_status() const {
+  isa_v2_OwnershipStatus s{};
   s.actuator_id = id();
   s.owner_client_id = gate_.owner();
   copy_text(s.owner_name, gate_.owner_name());

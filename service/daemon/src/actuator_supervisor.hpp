@@ -22,11 +22,11 @@ namespace isa::daemon {
 
 // A MotionResult and the storage its sweep sequence points into.
 struct MotionReply {
-  isa_v1_MotionResult message{};
-  std::vector<isa_v1_SweepPoint> sweep;
+  isa_v2_MotionResult message{};
+  std::vector<isa_v2_SweepPoint> sweep;
 
   // The message, its sequence pointing at `sweep` (valid while this reply lives).
-  const isa_v1_MotionResult& bind();
+  const isa_v2_MotionResult& bind();
 };
 
 class ActuatorSupervisor {
@@ -34,19 +34,19 @@ class ActuatorSupervisor {
   explicit ActuatorSupervisor(Actuator& actuator);
 
   // ---- requests (each returns what to publish) ----
-  isa_v1_StateCommandResult on_state_command(const isa_v1_StateCommand& command);
-  isa_v1_TuningResult on_tuning(const isa_v1_TuningRequest& request);
+  isa_v2_StateCommandResult on_state_command(const isa_v2_StateCommand& command);
+  isa_v2_TuningResult on_tuning(const isa_v2_TuningRequest& request);
   // `instance`: the request's DDS instance handle (its loss releases the claim).
-  isa_v1_OwnershipStatus on_ownership(const isa_v1_OwnershipRequest& request,
+  isa_v2_OwnershipStatus on_ownership(const isa_v2_OwnershipRequest& request,
                                       std::uint64_t instance);
   // A claim instance is no longer alive; the new OwnershipStatus if that freed the actuator.
-  std::optional<isa_v1_OwnershipStatus> on_instance_lost(std::uint64_t instance);
+  std::optional<isa_v2_OwnershipStatus> on_instance_lost(std::uint64_t instance);
   // Validates and forwards a setpoint; the rejection reason (for the log, and counted in
   // Status) or nothing. Stale or repeated sequence numbers are dropped silently (isa.idl).
-  std::optional<std::string> on_setpoint(const isa_v1_Setpoint& setpoint);
+  std::optional<std::string> on_setpoint(const isa_v2_Setpoint& setpoint);
   // ACCEPTED (handed to the RT side) or REJECTED_* with the reason; the end of an accepted
   // motion (COMPLETED / ABORTED) comes later through take_motion_results().
-  MotionReply on_motion(const isa_v1_MotionCommand& command);
+  MotionReply on_motion(const isa_v2_MotionCommand& command);
   // Motion results that poll() collected from the RT side since the last call.
   std::vector<MotionReply> take_motion_results();
 
@@ -57,8 +57,8 @@ class ActuatorSupervisor {
   void handle(service::Event event);
 
   // ---- what Status and OwnershipStatus publish ----
-  void fill_status(isa_v1_Status& status) const;
-  isa_v1_OwnershipStatus ownership_status() const;
+  void fill_status(isa_v2_Status& status) const;
+  isa_v2_OwnershipStatus ownership_status() const;
   // Set by every transition and ownership change; cleared by take_status_changed().
   bool take_status_changed();
 
@@ -69,7 +69,7 @@ class ActuatorSupervisor {
  private:
   void apply(const service::Transition& transition);
   void collect_motion_updates();
-  std::optional<std::string> check_setpoint(const isa_v1_Setpoint& setpoint);
+  std::optional<std::string> check_setpoint(const isa_v2_Setpoint& setpoint);
 
   Actuator& actuator_;
   service::StateMachine machine_;

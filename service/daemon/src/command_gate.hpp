@@ -27,10 +27,10 @@ enum class RequestTopic : std::uint8_t { kState, kMotion, kTuning, kSetpoint };
 inline constexpr std::size_t kRequestTopicCount = 4;
 
 struct Verdict {
-  isa_v1_ResultCode code = isa_v1_RESULT_ACCEPTED;
+  isa_v2_ResultCode code = isa_v2_RESULT_ACCEPTED;
   std::string reason;
 
-  bool accepted() const { return code == isa_v1_RESULT_ACCEPTED; }
+  bool accepted() const { return code == isa_v2_RESULT_ACCEPTED; }
 };
 
 class CommandGate {

@@ -1,17 +1,21 @@
 #include "service.hpp"
 
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <optional>
+#include <random>
 #include <thread>
+#include <type_traits>
 
 #include "actuator.hpp"
 #include "actuator_supervisor.hpp"
 #include "isa/idl/bounded_text.hpp"
 #include "isa/idl/dds.hpp"
+#include "isa/idl/v1_compat.hpp"
 #include "isa/rt/clock.hpp"
 #include "isa/rt/periodic_loop.hpp"
 #include "isa/rt/spsc_ring.hpp"
@@ -81,34 +85,119 @@ class RateLimitedWarning {
   std::uint64_t suppressed_ = 0;
 };
 
-// Every topic of the interface, one participant.
+// The C types of one interface version's topics.
+struct V1 {
+  using Telemetry = isa_v1_Telemetry;
+  using Status = isa_v1_Status;
+  using StateCommand = isa_v1_StateCommand;
+  using StateCommandResult = isa_v1_StateCommandResult;
+  using Setpoint = isa_v1_Setpoint;
+  using TuningRequest = isa_v1_TuningRequest;
+  using TuningResult = isa_v1_TuningResult;
+  using OwnershipRequest = isa_v1_OwnershipRequest;
+  using OwnershipStatus = isa_v1_OwnershipStatus;
+  using MotionCommand = isa_v1_MotionCommand;
+  using MotionResult = isa_v1_MotionResult;
+};
+struct V2 {
+  using Telemetry = isa_v2_Telemetry;
+  using Status = isa_v2_Status;
+  using StateCommand = isa_v2_StateCommand;
+  using StateCommandResult = isa_v2_StateCommandResult;
+  using Setpoint = isa_v2_Setpoint;
+  using TuningRequest = isa_v2_TuningRequest;
+  using TuningResult = isa_v2_TuningResult;
+  using OwnershipRequest = isa_v2_OwnershipRequest;
+  using OwnershipStatus = isa_v2_OwnershipStatus;
+  using MotionCommand = isa_v2_MotionCommand;
+  using MotionResult = isa_v2_MotionResult;
+};
+
+// Every topic of one interface version, on the service's participant.
+template <class V>
 struct Endpoints {
-  explicit Endpoints(dds_domainid_t domain) : participant(domain) {}
+  explicit Endpoints(const idl::Participant& participant) : participant(participant) {}
+
+  const idl::Participant& participant;
+  idl::Topic<typename V::Telemetry> telemetry_topic{participant};
+  idl::Topic<typename V::Status> status_topic{participant};
+  idl::Topic<typename V::StateCommand> state_command_topic{participant};
+  idl::Topic<typename V::StateCommandResult> state_result_topic{participant};
+  idl::Topic<typename V::Setpoint> setpoint_topic{participant};
+  idl::Topic<typename V::TuningRequest> tuning_topic{participant};
+  idl::Topic<typename V::TuningResult> tuning_result_topic{participant};
+  idl::Topic<typename V::OwnershipRequest> ownership_topic{participant};
+  idl::Topic<typename V::OwnershipStatus> ownership_status_topic{participant};
+  idl::Topic<typename V::MotionCommand> motion_topic{participant};
+  idl::Topic<typename V::MotionResult> motion_result_topic{participant};
+  idl::Writer<typename V::Telemetry> telemetry{participant, telemetry_topic};
+  idl::Writer<typename V::Status> status{participant, status_topic};
+  idl::Writer<typename V::StateCommandResult> state_result{participant, state_result_topic};
+  idl::Writer<typename V::TuningResult> tuning_result{participant, tuning_result_topic};
+  idl::Writer<typename V::OwnershipStatus> ownership_status{participant, ownership_status_topic};
+  idl::Writer<typename V::MotionResult> motion_result{participant, motion_result_topic};
+  idl::Reader<typename V::StateCommand> state_commands{participant, state_command_topic, 16};
+  idl::Reader<typename V::Setpoint> setpoints{participant, setpoint_topic, 64};
+  idl::Reader<typename V::TuningRequest> tuning_requests{participant, tuning_topic, 16};
+  idl::Reader<typename V::OwnershipRequest> ownership_requests{participant, ownership_topic, 16};
+  idl::Reader<typename V::MotionCommand> motion_commands{participant, motion_topic, 16};
+
+  // Every request reader: each wakes the command loop.
+  std::vector<dds_entity_t> request_readers() const {
+    return {state_commands.handle(), setpoints.handle(), tuning_requests.handle(),
+            ownership_requests.handle(), motion_commands.handle()};
+  }
+};
+
+// The service's DDS side: v2 always, v1 beside it unless the configuration turns it off.
+struct Dds {
+  Dds(dds_domainid_t domain, bool publish_v1) : participant(domain), v2(participant) {
+    if (publish_v1) v1.emplace(participant);
+  }
 
   idl::Participant participant;
-  idl::Topic<isa_v1_Telemetry> telemetry_topic{participant};
-  idl::Topic<isa_v1_Status> status_topic{participant};
-  idl::Topic<isa_v1_StateCommand> state_command_topic{participant};
-  idl::Topic<isa_v1_StateCommandResult> state_result_topic{participant};
-  idl::Topic<isa_v1_Setpoint> setpoint_topic{participant};
-  idl::Topic<isa_v1_TuningRequest> tuning_topic{participant};
-  idl::Topic<isa_v1_TuningResult> tuning_result_topic{participant};
-  idl::Topic<isa_v1_OwnershipRequest> ownership_topic{participant};
-  idl::Topic<isa_v1_OwnershipStatus> ownership_status_topic{participant};
-  idl::Topic<isa_v1_MotionCommand> motion_topic{participant};
-  idl::Topic<isa_v1_MotionResult> motion_result_topic{participant};
-  idl::Writer<isa_v1_Telemetry> telemetry{participant, telemetry_topic};
-  idl::Writer<isa_v1_Status> status{participant, status_topic};
-  idl::Writer<isa_v1_StateCommandResult> state_result{participant, state_result_topic};
-  idl::Writer<isa_v1_TuningResult> tuning_result{participant, tuning_result_topic};
-  idl::Writer<isa_v1_OwnershipStatus> ownership_status{participant, ownership_status_topic};
-  idl::Writer<isa_v1_MotionResult> motion_result{participant, motion_result_topic};
-  idl::Reader<isa_v1_StateCommand> state_commands{participant, state_command_topic, 16};
-  idl::Reader<isa_v1_Setpoint> setpoints{participant, setpoint_topic, 64};
-  idl::Reader<isa_v1_TuningRequest> tuning_requests{participant, tuning_topic, 16};
-  idl::Reader<isa_v1_OwnershipRequest> ownership_requests{participant, ownership_topic, 16};
-  idl::Reader<isa_v1_MotionCommand> motion_commands{participant, motion_topic, 16};
+  Endpoints<V2> v2;
+  std::optional<Endpoints<V1>> v1;
   idl::GuardCondition guard{participant};
+};
+
+// A request of version V as the service handles it (v2).
+template <class V, class Request>
+auto as_v2(const Request& request) {
+  if constexpr (std::is_same_v<V, V2>) {
+    return request;
+  } else {
+    return idl::to_v2(request);
+  }
+}
+
+// A v2 answer in the version (type Out) of the topic it goes to.
+template <class Out, class In>
+Out as_version(const In& answer) {
+  if constexpr (std::is_same_v<Out, In>) {
+    return answer;
+  } else {
+    return idl::to_v1(answer);
+  }
+}
+
+// Which service this is, in Status: people and other services tell instances apart by it.
+struct ServiceIdentity {
+  std::string host;
+  std::uint32_t pid = 0;
+  std::uint64_t instance_id = 0;  // random per run, non-zero
+
+  static ServiceIdentity of_this_process() {
+    ServiceIdentity id;
+    char host[256] = {};
+    gethostname(host, sizeof host - 1);
+    id.host = host;
+    id.pid = static_cast<std::uint32_t>(getpid());
+    std::random_device random;
+    while (id.instance_id == 0)
+      id.instance_id = (static_cast<std::uint64_t>(random()) << 32) ^ random();
+    return id;
+  }
 };
 
 template <class T>
@@ -140,6 +229,7 @@ struct Service::Impl {
   explicit Impl(service::ServiceConfig c) : config(std::move(c)) {}
 
   service::ServiceConfig config;
+  const ServiceIdentity identity = ServiceIdentity::of_this_process();
   std::vector<std::unique_ptr<Actuator>> actuators;
   std::vector<ActuatorSupervisor> supervisors;
   std::unique_ptr<TelemetryRing> ring = std::make_unique<TelemetryRing>();
@@ -149,7 +239,7 @@ struct Service::Impl {
   std::atomic<bool> stop_telemetry{false};
   std::atomic<dds_entity_t> guard_handle{0};
   std::unique_ptr<rt::PeriodicLoop> loop;
-  std::optional<Endpoints> dds;
+  std::optional<Dds> dds;
   // RT side only: late wake-ups in a row (the rt_overrun fault).
   std::uint32_t consecutive_late = 0;
   // Loop statistics at the last two 2 Hz ticks: Status percentiles cover 0.5-1 s windows.
@@ -185,8 +275,10 @@ struct Service::Impl {
   void publish_telemetry() {
     TelemetrySample s;
     while (ring->try_pop(s)) {
-      const isa_v1_Telemetry message = to_message(s, actuators[s.actuator_index]->config().id);
-      dds->telemetry.write(message);  // best effort: a failed write is a lost sample
+      const isa_v2_Telemetry message = to_message(s, actuators[s.actuator_index]->config().id);
+      // Best effort: a failed write is a lost sample.
+      dds->v2.telemetry.write(message);
+      if (dds->v1) dds->v1->telemetry.write(idl::to_v1(message));
     }
   }
 
@@ -220,14 +312,14 @@ struct Service::Impl {
     r.actuator_id = request.actuator_id;
     r.client_id = request.client_id;
     r.request_id = request.request_id;
-    r.code = isa_v1_RESULT_REJECTED_UNKNOWN_ACTUATOR;
+    r.code = isa_v2_RESULT_REJECTED_UNKNOWN_ACTUATOR;
     idl::copy_text(r.reason, unknown_actuator(request.actuator_id));
     return r;
   }
 
   template <class Result>
   void log_result(const char* what, const Result& r) {
-    if (r.code == isa_v1_RESULT_ACCEPTED) {
+    if (r.code == isa_v2_RESULT_ACCEPTED) {
       spdlog::info("{} from client {} request {} for actuator {}: accepted ({})", what, r.client_id,
                    r.request_id, r.actuator_id, r.reason);
     } else {
@@ -236,83 +328,121 @@ struct Service::Impl {
     }
   }
 
-  void handle_state_commands() {
-    drain(dds->state_commands, [&](const isa_v1_StateCommand& cmd, const dds_sample_info_t& info) {
+  // Writes a v2 answer (status, ownership, result) to the writer of each version it goes to.
+  template <class V2Answer, class Select>
+  void publish(const V2Answer& answer, Select&& writer_of, const char* what) {
+    write_or_warn(writer_of(dds->v2), answer, what);
+    if (dds->v1) {
+      auto& writer = writer_of(*dds->v1);
+      write_or_warn(writer, as_version<typename std::decay_t<decltype(writer)>::Sample>(answer),
+                    what);
+    }
+  }
+
+  template <class V>
+  void handle_state_commands(Endpoints<V>& e) {
+    drain(e.state_commands, [&](const auto& sample, const dds_sample_info_t& info) {
       if (!info.valid_data) return;
-      const auto r = reply<isa_v1_StateCommandResult>(
+      const isa_v2_StateCommand cmd = as_v2<V>(sample);
+      const auto r = reply<isa_v2_StateCommandResult>(
           cmd, [&](ActuatorSupervisor& s) { return s.on_state_command(cmd); });
       log_result("state command", r);
-      write_or_warn(dds->state_result, r, "state command result");
+      write_or_warn(e.state_result, as_version<typename V::StateCommandResult>(r),
+                    "state command result");
     });
   }
 
-  void handle_tuning() {
-    drain(dds->tuning_requests,
-          [&](const isa_v1_TuningRequest& request, const dds_sample_info_t& info) {
-            if (!info.valid_data) return;
-            const auto r = reply<isa_v1_TuningResult>(
-                request, [&](ActuatorSupervisor& s) { return s.on_tuning(request); });
-            log_result("tuning request", r);
-            write_or_warn(dds->tuning_result, r, "tuning result");
-          });
+  // The SMC gain inversion in force: a v1 tuning request cannot name it, so it stays.
+  isa_v2_GainInversion active_inversion(std::uint32_t actuator_id) {
+    isa_v2_Status status{};
+    if (ActuatorSupervisor* s = find(actuator_id)) s->fill_status(status);
+    return status.smc.inversion;
   }
 
-  void handle_motion_commands() {
-    drain(dds->motion_commands,
-          [&](const isa_v1_MotionCommand& command, const dds_sample_info_t& info) {
-            if (!info.valid_data) return;
-            MotionReply reply;
-            if (ActuatorSupervisor* s = find(command.actuator_id)) {
-              reply = s->on_motion(command);
-            } else {
-              reply.message.actuator_id = command.actuator_id;
-              reply.message.client_id = command.client_id;
-              reply.message.request_id = command.request_id;
-              reply.message.code = isa_v1_RESULT_REJECTED_UNKNOWN_ACTUATOR;
-              idl::copy_text(reply.message.reason, unknown_actuator(command.actuator_id));
-            }
-            log_result("motion command", reply.message);
-            write_or_warn(dds->motion_result, reply.bind(), "motion result");
-          });
+  template <class V>
+  void handle_tuning(Endpoints<V>& e) {
+    drain(e.tuning_requests, [&](const auto& sample, const dds_sample_info_t& info) {
+      if (!info.valid_data) return;
+      isa_v2_TuningRequest request;
+      if constexpr (std::is_same_v<V, V2>) {
+        request = sample;
+      } else {
+        request = idl::to_v2(sample, active_inversion(sample.actuator_id));
+      }
+      const auto r = reply<isa_v2_TuningResult>(
+          request, [&](ActuatorSupervisor& s) { return s.on_tuning(request); });
+      log_result("tuning request", r);
+      write_or_warn(e.tuning_result, as_version<typename V::TuningResult>(r), "tuning result");
+    });
   }
 
+  template <class V>
+  void handle_motion_commands(Endpoints<V>& e) {
+    drain(e.motion_commands, [&](const auto& sample, const dds_sample_info_t& info) {
+      if (!info.valid_data) return;
+      const isa_v2_MotionCommand command = as_v2<V>(sample);
+      MotionReply reply;
+      if (ActuatorSupervisor* s = find(command.actuator_id)) {
+        reply = s->on_motion(command);
+      } else {
+        reply.message.actuator_id = command.actuator_id;
+        reply.message.client_id = command.client_id;
+        reply.message.request_id = command.request_id;
+        reply.message.code = isa_v2_RESULT_REJECTED_UNKNOWN_ACTUATOR;
+        idl::copy_text(reply.message.reason, unknown_actuator(command.actuator_id));
+      }
+      log_result("motion command", reply.message);
+      write_or_warn(e.motion_result, as_version<typename V::MotionResult>(reply.bind()),
+                    "motion result");
+    });
+  }
+
+  // A motion's end goes to both versions: the result topics are keyed by actuator only, and
+  // the client that started it reads the version it wrote.
   void publish_motion_results() {
     for (ActuatorSupervisor& s : supervisors) {
       for (MotionReply& reply : s.take_motion_results()) {
         spdlog::info("motion request {} of client {} on actuator {}: {} ({}, {} sweep points)",
                      reply.message.request_id, reply.message.client_id, reply.message.actuator_id,
-                     reply.message.code == isa_v1_RESULT_COMPLETED ? "completed" : "aborted",
+                     reply.message.code == isa_v2_RESULT_COMPLETED ? "completed" : "aborted",
                      reply.message.reason, reply.sweep.size());
-        write_or_warn(dds->motion_result, reply.bind(), "motion result");
+        publish(
+            reply.bind(), [](auto& e) -> auto& { return e.motion_result; }, "motion result");
       }
     }
   }
 
-  void handle_ownership() {
-    drain(dds->ownership_requests,
-          [&](const isa_v1_OwnershipRequest& request, const dds_sample_info_t& info) {
-            if (info.instance_state != DDS_IST_ALIVE) {
-              for (ActuatorSupervisor& s : supervisors) {
-                if (auto status = s.on_instance_lost(info.instance_handle))
-                  write_or_warn(dds->ownership_status, *status, "ownership status");
-              }
-              return;
-            }
-            if (!info.valid_data) return;
-            ActuatorSupervisor* s = find(request.actuator_id);
-            if (s == nullptr) {
-              ownership_warning("ownership request from client {}: {}", request.client_id,
-                                unknown_actuator(request.actuator_id));
-              return;
-            }
-            write_or_warn(dds->ownership_status, s->on_ownership(request, info.instance_handle),
-                          "ownership status");
-          });
+  void publish_ownership(const isa_v2_OwnershipStatus& status) {
+    publish(
+        status, [](auto& e) -> auto& { return e.ownership_status; }, "ownership status");
   }
 
-  void handle_setpoints() {
-    drain(dds->setpoints, [&](const isa_v1_Setpoint& sp, const dds_sample_info_t& info) {
+  template <class V>
+  void handle_ownership(Endpoints<V>& e) {
+    drain(e.ownership_requests, [&](const auto& sample, const dds_sample_info_t& info) {
+      if (info.instance_state != DDS_IST_ALIVE) {
+        for (ActuatorSupervisor& s : supervisors) {
+          if (auto status = s.on_instance_lost(info.instance_handle)) publish_ownership(*status);
+        }
+        return;
+      }
       if (!info.valid_data) return;
+      const isa_v2_OwnershipRequest request = as_v2<V>(sample);
+      ActuatorSupervisor* s = find(request.actuator_id);
+      if (s == nullptr) {
+        ownership_warning("ownership request from client {}: {}", request.client_id,
+                          unknown_actuator(request.actuator_id));
+        return;
+      }
+      publish_ownership(s->on_ownership(request, info.instance_handle));
+    });
+  }
+
+  template <class V>
+  void handle_setpoints(Endpoints<V>& e) {
+    drain(e.setpoints, [&](const auto& sample, const dds_sample_info_t& info) {
+      if (!info.valid_data) return;
+      const isa_v2_Setpoint sp = as_v2<V>(sample);
       ActuatorSupervisor* s = find(sp.actuator_id);
       const std::optional<std::string> rejected =
           s != nullptr ? s->on_setpoint(sp) : unknown_actuator(sp.actuator_id);
@@ -323,8 +453,17 @@ struct Service::Impl {
     });
   }
 
+  template <class V>
+  void handle_requests(Endpoints<V>& e) {
+    handle_ownership(e);
+    handle_state_commands(e);
+    handle_tuning(e);
+    handle_motion_commands(e);
+    handle_setpoints(e);
+  }
+
   // ---- status (non-RT) ----------------------------------------------------------------------
-  void fill_loop(isa_v1_LoopStatistics& out) {
+  void fill_loop(isa_v2_LoopStatistics& out) {
     const rt::LoopStats now = loop->stats();
     const rt::LatencyHistogram latency = now.latency.since(window_start.latency);
     const rt::LatencyHistogram execution = now.execution.since(window_start.execution);
@@ -341,10 +480,14 @@ struct Service::Impl {
   }
 
   void publish_status(ActuatorSupervisor& s) {
-    isa_v1_Status status{};
+    isa_v2_Status status{};
     s.fill_status(status);
     fill_loop(status.loop);
-    write_or_warn(dds->status, status, "status");
+    idl::copy_text(status.service_host, identity.host);
+    status.service_pid = identity.pid;
+    status.service_instance_id = identity.instance_id;
+    publish(
+        status, [](auto& e) -> auto& { return e.status; }, "status");
   }
 
   void publish_changed_status() {
@@ -412,23 +555,27 @@ struct Service::Impl {
     for (const service::ActuatorConfig& a : config.actuators)
       actuators.push_back(std::make_unique<Actuator>(a, config.rt));
     for (auto& a : actuators) supervisors.emplace_back(*a);
-    dds.emplace(static_cast<dds_domainid_t>(config.dds.domain_id));
+    dds.emplace(static_cast<dds_domainid_t>(config.dds.domain_id), config.dds.publish_v1);
     guard_handle.store(dds->guard.handle());
-    spdlog::info("DDS participant on domain {}", config.dds.domain_id);
+    spdlog::info("DDS participant on domain {}: isa/v2 topics{}", config.dds.domain_id,
+                 config.dds.publish_v1 ? " and isa/v1 beside them" : " only");
 
     std::thread publisher([this] { telemetry_thread(); });
     start_loop();
     for (ActuatorSupervisor& s : supervisors) s.handle(service::Event::kInitComplete);
-    for (ActuatorSupervisor& s : supervisors)
-      write_or_warn(dds->ownership_status, s.ownership_status(), "ownership status");
+    for (ActuatorSupervisor& s : supervisors) publish_ownership(s.ownership_status());
     publish_changed_status();
     spdlog::info("isa-service running: {} actuator(s), {} Hz", actuators.size(),
                  std::lround(1.0 / config.rt.period_s));
 
     idl::WaitSet waitset(dds->participant);
     std::vector<dds_entity_t> conditions;
-    for (dds_entity_t reader : {dds->state_commands.handle(), dds->setpoints.handle(),
-                                dds->tuning_requests.handle(), dds->ownership_requests.handle()}) {
+    std::vector<dds_entity_t> readers = dds->v2.request_readers();
+    if (dds->v1) {
+      const std::vector<dds_entity_t> v1_readers = dds->v1->request_readers();
+      readers.insert(readers.end(), v1_readers.begin(), v1_readers.end());
+    }
+    for (dds_entity_t reader : readers) {
       conditions.push_back(
           idl::check(dds_create_readcondition(reader, DDS_ANY_STATE), "readcondition"));
       waitset.attach(conditions.back(), static_cast<dds_attach_t>(conditions.size()));
@@ -437,11 +584,8 @@ struct Service::Impl {
     std::int64_t next_status_ns = rt::monotonic_now_ns() + kStatusPeriod_ns;
     while (!stop.load(std::memory_order_acquire)) {
       waitset.wait(kCommandPoll_ns);
-      handle_ownership();
-      handle_state_commands();
-      handle_tuning();
-      handle_motion_commands();
-      handle_setpoints();
+      handle_requests(dds->v2);
+      if (dds->v1) handle_requests(*dds->v1);
       poll_supervisors();
       if (rt::monotonic_now_ns() >= next_status_ns) {
         periodic_status();

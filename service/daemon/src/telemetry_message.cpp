@@ -2,8 +2,8 @@
 
 namespace isa::daemon {
 
-isa_v1_Telemetry to_message(const TelemetrySample& s, std::uint32_t actuator_id) {
-  isa_v1_Telemetry t{};
+isa_v2_Telemetry to_message(const TelemetrySample& s, std::uint32_t actuator_id) {
+  isa_v2_Telemetry t{};
   t.actuator_id = actuator_id;
   t.sequence_number = s.sequence_number;
   t.sample_time_ns = s.sample_time_ns;
@@ -26,7 +26,7 @@ isa_v1_Telemetry to_message(const TelemetrySample& s, std::uint32_t actuator_id)
   t.demand_velocity_m_s = s.demand.velocity_m_s;
   t.demand_acceleration_m_s2 = s.demand.acceleration_m_s2;
   t.demand_jerk_m_s3 = s.demand.jerk_m_s3;
-  t.controller_kind = static_cast<isa_v1_ControllerKind>(s.controller);
+  t.controller_kind = static_cast<isa_v2_ControllerKind>(s.controller);
   t.spool_command_m = s.spool_command_m;
   t.transfer_offset_m = s.transfer_offset_m;
   // The SMC's internals are meaningful only while it is the active controller.
@@ -37,7 +37,7 @@ isa_v1_Telemetry to_message(const TelemetrySample& s, std::uint32_t actuator_id)
     t.equivalent_control_m_s3 = s.smc.equivalent_control_m_s3;
     t.inversion_region = static_cast<std::uint8_t>(s.smc.inversion_region);
   }
-  t.state = static_cast<isa_v1_ActuatorState>(s.state);
+  t.state = static_cast<isa_v2_ActuatorState>(s.state);
   t.active_faults = s.active_faults;
   t.limit_flags = s.limit_flags;
   return t;

@@ -8,6 +8,6 @@
 
 namespace isa::daemon {
 
-isa_v1_Telemetry to_message(const TelemetrySample& sample, std::uint32_t actuator_id);
+isa_v2_Telemetry to_message(const TelemetrySample& sample, std::uint32_t actuator_id);
 
 }  // namespace isa::daemon

@@ -13,12 +13,12 @@ std::string joined(const config::ConfigError& error) {
 }
 
 Verdict invalid(std::string reason) {
-  return {isa_v1_RESULT_REJECTED_INVALID, std::move(reason)};
+  return {isa_v2_RESULT_REJECTED_INVALID, std::move(reason)};
 }
 
 }  // namespace
 
-TuningDecision decide_tuning(const isa_v1_TuningRequest& request, const ActiveTuning& current,
+TuningDecision decide_tuning(const isa_v2_TuningRequest& request, const ActiveTuning& current,
                              service::State state, const control::NominalModel& model) {
   TuningDecision decision{{}, current};
   ActiveTuning& next = decision.tuning;
@@ -35,7 +35,7 @@ TuningDecision decide_tuning(const isa_v1_TuningRequest& request, const ActiveTu
   next.controller = static_cast<control::ControllerKind>(kind);
   next.demand_source = static_cast<control::DemandSource>(source);
   if (next.controller != current.controller && !service::controller_switch_allowed(state)) {
-    decision.verdict = {isa_v1_RESULT_REJECTED_STATE,
+    decision.verdict = {isa_v2_RESULT_REJECTED_STATE,
                         "controller_kind changes only in DISABLED or HOLD; the actuator is " +
                             std::string(service::to_string(state))};
     return decision;
@@ -59,14 +59,14 @@ TuningDecision decide_tuning(const isa_v1_TuningRequest& request, const ActiveTu
   return decision;
 }
 
-void to_idl(const control::SmcTuning& in, isa_v1_SmcTuning& out) {
+void to_idl(const control::SmcTuning& in, isa_v2_SmcTuning& out) {
   out.lambda_rad_s = in.lambda_rad_s;
   out.eta_m_s3 = in.eta_m_s3;
   out.gain_bound = in.gain_bound;
   out.g_factor = in.g_factor;
 }
 
-void to_idl(const control::LinearTuning& in, isa_v1_LinearTuning& out) {
+void to_idl(const control::LinearTuning& in, isa_v2_LinearTuning& out) {
   out.damping_ratio = in.damping_ratio;
   out.phase_margin_rad = in.phase_margin_rad;
   out.dual_gain_compensation = in.dual_gain_compensation;

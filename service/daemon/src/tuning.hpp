@@ -38,10 +38,10 @@ struct TuningDecision {
 };
 
 // `current`: the tuning in force; `state`: the actuator's state now.
-TuningDecision decide_tuning(const isa_v1_TuningRequest& request, const ActiveTuning& current,
+TuningDecision decide_tuning(const isa_v2_TuningRequest& request, const ActiveTuning& current,
                              service::State state, const control::NominalModel& model);
 
-void to_idl(const control::SmcTuning& in, isa_v1_SmcTuning& out);
-void to_idl(const control::LinearTuning& in, isa_v1_LinearTuning& out);
+void to_idl(const control::SmcTuning& in, isa_v2_SmcTuning& out);
+void to_idl(const control::LinearTuning& in, isa_v2_LinearTuning& out);
 
 }  // namespace isa::daemon

@@ -1,6 +1,6 @@
 // A thin C++ RAII layer over the Cyclone DDS 0.10 C API, for the topics of isa.idl.
 //
-//   Participant p(domain);  Topic<isa_v1_Status> t(p);  Writer<isa_v1_Status> w(p, t);
+//   Participant p(domain);  Topic<isa_v2_Status> t(p);  Writer<isa_v2_Status> w(p, t);
 //
 // Each entity owns its handle and deletes it (dds_delete) when destroyed; deleting a
 // participant also deletes its children, after which their own delete is a harmless no-op.
@@ -104,7 +104,7 @@ class Topic : public Entity {
 
  private:
   static dds_entity_t create(const Participant& participant) {
-    const QosProfile& profile = qos_profile(TopicTraits<T>::kTopic);
+    const QosProfile& profile = profile_of<T>();
     const Qos qos = make_qos(profile);
     return check(dds_create_topic(participant.handle(), TopicTraits<T>::descriptor(), profile.name,
                                   qos.get(), nullptr),
@@ -115,9 +115,11 @@ class Topic : public Entity {
 template <class T>
 class Writer : public Entity {
  public:
+  using Sample = T;
+
   Writer(const Participant& participant, const Topic<T>& topic)
       : Entity(check(dds_create_writer(participant.handle(), topic.handle(),
-                                       make_qos(TopicTraits<T>::kTopic).get(), nullptr),
+                                       make_qos(profile_of<T>()).get(), nullptr),
                      "dds_create_writer")) {}
 
   dds_return_t write(const T& sample) { return dds_write(handle(), &sample); }
@@ -135,7 +137,7 @@ class Reader : public Entity {
  public:
   Reader(const Participant& participant, const Topic<T>& topic, std::size_t max_samples)
       : Entity(check(dds_create_reader(participant.handle(), topic.handle(),
-                                       make_qos(TopicTraits<T>::kTopic).get(), nullptr),
+                                       make_qos(profile_of<T>()).get(), nullptr),
                      "dds_create_reader")),
         samples_(max_samples),
         pointers_(max_samples),

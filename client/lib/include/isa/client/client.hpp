@@ -5,8 +5,8 @@
 //   isa::client::Client client(/*domain=*/0, "my-tool");
 //   client.require_actuator(1, 5s);                         // UnknownActuatorError if absent
 //   require_success(client.claim(1, 5s), "claim");          // command rights
-//   client.command(1, isa_v1_STATE_COMMAND_ENABLE, 5s);
-//   client.command(1, isa_v1_STATE_COMMAND_ACTIVATE, 5s);
+//   client.command(1, isa_v2_STATE_COMMAND_ENABLE, 5s);
+//   client.command(1, isa_v2_STATE_COMMAND_ACTIVATE, 5s);
 //   MotionResult r = client.run_motion(1, isa::client::move_to(0.05), 5s, 10s);
 //
 // Requests block the calling thread until the service answers or the timeout passes
@@ -37,8 +37,8 @@ namespace isa::client {
 
 // What the domain says about one actuator.
 struct ActuatorInfo {
-  isa_v1_Status status{};
-  std::optional<isa_v1_OwnershipStatus> ownership;  // once the service published one
+  isa_v2_Status status{};
+  std::optional<isa_v2_OwnershipStatus> ownership;  // once the service published one
 };
 
 class Client {
@@ -65,11 +65,11 @@ class Client {
   std::vector<ActuatorInfo> discover(std::chrono::nanoseconds timeout,
                                      std::chrono::nanoseconds quiet);
   // The latest Status of `actuator_id`, waiting up to `timeout` for it; nullopt if none came.
-  std::optional<isa_v1_Status> wait_for_status(std::uint32_t actuator_id,
+  std::optional<isa_v2_Status> wait_for_status(std::uint32_t actuator_id,
                                                std::chrono::nanoseconds timeout);
   // As wait_for_status, but throws UnknownActuatorError if it never came.
-  isa_v1_Status require_actuator(std::uint32_t actuator_id, std::chrono::nanoseconds timeout);
-  std::optional<isa_v1_OwnershipStatus> ownership(std::uint32_t actuator_id);
+  isa_v2_Status require_actuator(std::uint32_t actuator_id, std::chrono::nanoseconds timeout);
+  std::optional<isa_v2_OwnershipStatus> ownership(std::uint32_t actuator_id);
 
   // ---- requests (each waits for the actuator's Status first: UnknownActuatorError) ----------
   std::uint64_t next_request_id();
@@ -78,14 +78,14 @@ class Client {
   OwnershipResult claim(std::uint32_t actuator_id, std::chrono::nanoseconds timeout);
   OwnershipResult release(std::uint32_t actuator_id, std::chrono::nanoseconds timeout);
 
-  StateCommandResult command(std::uint32_t actuator_id, isa_v1_StateCommandKind command,
+  StateCommandResult command(std::uint32_t actuator_id, isa_v2_StateCommandKind command,
                              std::chrono::nanoseconds timeout);
 
-  TuningResult tune(std::uint32_t actuator_id, const isa_v1_TuningRequest& request,
+  TuningResult tune(std::uint32_t actuator_id, const isa_v2_TuningRequest& request,
                     std::chrono::nanoseconds timeout);
 
   // Sends `command` and waits up to `timeout` for its first answer (ACCEPTED or REJECTED_*).
-  PendingMotion start_motion(std::uint32_t actuator_id, const isa_v1_MotionCommand& command,
+  PendingMotion start_motion(std::uint32_t actuator_id, const isa_v2_MotionCommand& command,
                              std::chrono::nanoseconds timeout);
   // Takes what has arrived, waiting up to `wait` for the end: true once the motion has ended
   // (pending.end is set).
@@ -94,7 +94,7 @@ class Client {
   // Waits up to `timeout` for the end: COMPLETED / ABORTED (or the rejection).
   MotionResult wait_motion(PendingMotion& pending, std::chrono::nanoseconds timeout);
   // start_motion, then (if accepted) wait_motion.
-  MotionResult run_motion(std::uint32_t actuator_id, const isa_v1_MotionCommand& command,
+  MotionResult run_motion(std::uint32_t actuator_id, const isa_v2_MotionCommand& command,
                           std::chrono::nanoseconds accept_timeout,
                           std::chrono::nanoseconds end_timeout);
 

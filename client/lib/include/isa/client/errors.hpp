@@ -37,12 +37,12 @@ class TimeoutError : public ClientError {
 class RejectedError : public ClientError {
  public:
   // "<what>: <code text>: <reason>"
-  RejectedError(const std::string& what, isa_v1_ResultCode code, const std::string& reason);
-  isa_v1_ResultCode code() const { return code_; }
+  RejectedError(const std::string& what, isa_v2_ResultCode code, const std::string& reason);
+  isa_v2_ResultCode code() const { return code_; }
   const std::string& reason() const { return reason_; }
 
  private:
-  isa_v1_ResultCode code_;
+  isa_v2_ResultCode code_;
   std::string reason_;
 };
 

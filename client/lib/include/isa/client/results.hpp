@@ -11,16 +11,16 @@
 namespace isa::client {
 
 struct RequestResult {
-  isa_v1_ResultCode code = isa_v1_RESULT_ACCEPTED;
+  isa_v2_ResultCode code = isa_v2_RESULT_ACCEPTED;
   std::string reason;  // the service's text: why rejected or aborted (field, value, range)
   bool succeeded() const {
-    return code == isa_v1_RESULT_ACCEPTED || code == isa_v1_RESULT_COMPLETED;
+    return code == isa_v2_RESULT_ACCEPTED || code == isa_v2_RESULT_COMPLETED;
   }
 };
 
 struct StateCommandResult : RequestResult {
-  isa_v1_ActuatorState state_before = isa_v1_STATE_INIT;
-  isa_v1_ActuatorState state_after = isa_v1_STATE_INIT;  // equals state_before when rejected
+  isa_v2_ActuatorState state_before = isa_v2_STATE_INIT;
+  isa_v2_ActuatorState state_after = isa_v2_STATE_INIT;  // equals state_before when rejected
 };
 
 struct OwnershipResult : RequestResult {

@@ -42,8 +42,8 @@ class SetpointStream {
   std::uint64_t last_sequence_number() const { return sequence_number_; }
 
  private:
-  idl::Topic<isa_v1_Setpoint> topic_;
-  idl::Writer<isa_v1_Setpoint> writer_;
+  idl::Topic<isa_v2_Setpoint> topic_;
+  idl::Writer<isa_v2_Setpoint> writer_;
   std::uint32_t actuator_id_;
   std::uint64_t client_id_;
   std::uint64_t sequence_number_ = 0;

@@ -4,9 +4,9 @@
 //   isa::client::TelemetrySubscription telemetry(client);          // all actuators
 //   while (running) {
 //     if (!telemetry.wait(100ms)) continue;                         // waitset, no polling
-//     for (std::span<const isa_v1_Telemetry> batch = telemetry.take(); !batch.empty();
+//     for (std::span<const isa_v2_Telemetry> batch = telemetry.take(); !batch.empty();
 //          batch = telemetry.take())
-//       for (const isa_v1_Telemetry& t : batch) use(t);
+//       for (const isa_v2_Telemetry& t : batch) use(t);
 //   }
 //
 // take() copies into a buffer allocated at construction: allocation-free (tested), no throw.
@@ -47,7 +47,7 @@ class TelemetrySubscription {
 
   // Up to `batch` waiting samples of the selected actuators, oldest first per actuator, valid
   // until the next take(); empty when none is waiting. Call again until empty to drain.
-  std::span<const isa_v1_Telemetry> take();
+  std::span<const isa_v2_Telemetry> take();
 
  private:
   struct Impl;

@@ -13,17 +13,17 @@
 
 namespace isa::client {
 
-std::string to_text(isa_v1_ResultCode code);
-std::string to_text(isa_v1_ActuatorState state);
-std::string to_text(isa_v1_StateCommandKind command);
-std::string to_text(isa_v1_MotionKind kind);
-std::string to_text(isa_v1_ControllerKind kind);
-std::string to_text(isa_v1_DemandSource source);
-std::string to_text(isa_v1_BackendKind backend);
+std::string to_text(isa_v2_ResultCode code);
+std::string to_text(isa_v2_ActuatorState state);
+std::string to_text(isa_v2_StateCommandKind command);
+std::string to_text(isa_v2_MotionKind kind);
+std::string to_text(isa_v2_ControllerKind kind);
+std::string to_text(isa_v2_DemandSource source);
+std::string to_text(isa_v2_BackendKind backend);
 
-std::optional<isa_v1_StateCommandKind> parse_state_command(std::string_view text);
-std::optional<isa_v1_ControllerKind> parse_controller_kind(std::string_view text);
-std::optional<isa_v1_DemandSource> parse_demand_source(std::string_view text);
+std::optional<isa_v2_StateCommandKind> parse_state_command(std::string_view text);
+std::optional<isa_v2_ControllerKind> parse_controller_kind(std::string_view text);
+std::optional<isa_v2_DemandSource> parse_demand_source(std::string_view text);
 
 // A bounded IDL string field (char[N], terminated by the sender or not: never trusted) as text.
 template <std::size_t N>

@@ -8,6 +8,6 @@ namespace isa::client {
 
 // The tuning in force as a request: same controller, demand source and gains, with has_smc
 // and has_linear false (the active gains stay unless you set them).
-isa_v1_TuningRequest tuning_from(const isa_v1_Status& status);
+isa_v2_TuningRequest tuning_from(const isa_v2_Status& status);
 
 }  // namespace isa::client

@@ -55,8 +55,8 @@ class ActuatorRecording {
 
   ActuatorRecording(std::uint32_t actuator_id, const RecordingOptions& options);
 
-  void on_status(const isa_v1_Status& status, std::int64_t now_ns);
-  void on_telemetry(const isa_v1_Telemetry& sample, std::int64_t now_ns);
+  void on_status(const isa_v2_Status& status, std::int64_t now_ns);
+  void on_telemetry(const isa_v2_Telemetry& sample, std::int64_t now_ns);
   // The end of the wait for Status, and the periodic flush.
   void poll(std::int64_t now_ns);
   // Writes what waits (with unknown provenance if it must), flushes and closes.
@@ -67,15 +67,15 @@ class ActuatorRecording {
  private:
   void open_next_file(std::int64_t now_ns);
   void write_waiting(std::int64_t now_ns);
-  void write(const isa_v1_Telemetry& sample, std::int64_t now_ns);
+  void write(const isa_v2_Telemetry& sample, std::int64_t now_ns);
   bool rotation_due(std::size_t row_bytes, std::int64_t now_ns) const;
 
   std::uint32_t actuator_id_;
   const RecordingOptions& options_;
-  std::optional<isa_v1_Status> status_;       // the latest Status seen
-  std::optional<isa_v1_Status> file_status_;  // what the open file's header states
+  std::optional<isa_v2_Status> status_;       // the latest Status seen
+  std::optional<isa_v2_Status> file_status_;  // what the open file's header states
   std::unique_ptr<RecordingFile> file_;
-  std::vector<isa_v1_Telemetry> waiting_;  // telemetry before the first file is open
+  std::vector<isa_v2_Telemetry> waiting_;  // telemetry before the first file is open
   std::int64_t waiting_since_ns_ = 0;
   unsigned next_file_index_ = 0;
   SequenceTracker sequence_;

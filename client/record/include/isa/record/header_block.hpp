@@ -20,11 +20,11 @@ struct RecordingInfo {
   std::string start_time_utc;    // when the recording started, ISO 8601
 };
 
-std::string header_block(std::uint32_t actuator_id, const std::optional<isa_v1_Status>& status,
+std::string header_block(std::uint32_t actuator_id, const std::optional<isa_v2_Status>& status,
                          const RecordingInfo& info, unsigned file_index);
 
 // True when two Status samples name the same provenance and tuning (what the header states):
 // a file's header stays true for all its rows only while this holds.
-bool same_provenance(const isa_v1_Status& a, const isa_v1_Status& b);
+bool same_provenance(const isa_v2_Status& a, const isa_v2_Status& b);
 
 }  // namespace isa::record

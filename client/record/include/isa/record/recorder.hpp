@@ -21,8 +21,8 @@ class Recorder {
   Recorder(const Recorder&) = delete;
   Recorder& operator=(const Recorder&) = delete;
 
-  void on_status(const isa_v1_Status& status, std::int64_t now_ns);
-  void on_telemetry(const isa_v1_Telemetry& sample, std::int64_t now_ns);
+  void on_status(const isa_v2_Status& status, std::int64_t now_ns);
+  void on_telemetry(const isa_v2_Telemetry& sample, std::int64_t now_ns);
   void poll(std::int64_t now_ns);
   void finish(std::int64_t now_ns);
 

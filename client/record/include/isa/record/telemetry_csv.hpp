@@ -1,4 +1,4 @@
-// One CSV row per Telemetry sample (idl/isa.idl, isa::v1::Telemetry): the column table, the
+// One CSV row per Telemetry sample (idl/isa_v2.idl, isa::v2::Telemetry): the column table, the
 // header row and the row formatter.
 //
 // Column convention: "name [unit]", where name is the IDL field name without its unit suffix
@@ -58,7 +58,7 @@ class RowBuilder {
 struct Column {
   const char* name;  // IDL field name without its unit suffix
   const char* unit;
-  void (*append)(const isa_v1_Telemetry& sample, RowBuilder& row);
+  void (*append)(const isa_v2_Telemetry& sample, RowBuilder& row);
 };
 
 // Every Telemetry field, in IDL order.
@@ -68,6 +68,6 @@ std::span<const Column> columns();
 std::string header_row();
 
 // The sample as one row (with '\n'), valid until the builder is reused. Allocates nothing.
-std::string_view format_row(const isa_v1_Telemetry& sample, RowBuilder& row);
+std::string_view format_row(const isa_v2_Telemetry& sample, RowBuilder& row);
 
 }  // namespace isa::record

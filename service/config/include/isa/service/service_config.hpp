@@ -46,6 +46,9 @@ enum class LatePolicy : int {
 
 struct DdsOptions {
   int domain_id = 0;  // Cyclone maps domain d to UDP ports 7400 + 250 d: 0..232
+  // Also publish the frozen interface isa::v1 beside isa::v2 (and answer v1 requests), for
+  // clients not yet on v2.
+  bool publish_v1 = true;
 
   void describe(config::FieldVisitor& visitor);
 };
