@@ -33,6 +33,8 @@ actuators:
         eta_m_s3: 500.0
         gain_bound: 1.48
         g_factor: 0.32
+        inversion: piecewise              # piecewise (the paper's six regions, Eq. 36) | exact
+                                          # (Eq. 35 solved; switchable at any time, bumpless)
       linear:
         damping_ratio: 0.7
         phase_margin_rad: 1.0471975511965976  # 60 deg

@@ -5,6 +5,7 @@ isa_add_library(control
     src/nominal_model.cpp
     src/state_estimator.cpp
     src/gain_inversion.cpp
+    src/exact_gain_inversion.cpp
     src/boundary_layer.cpp
     src/smc_tuning.cpp
     src/sliding_mode_controller.cpp

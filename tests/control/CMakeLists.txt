@@ -2,8 +2,10 @@
 add_executable(isa_control_tests
   state_estimator_test.cpp
   gain_inversion_test.cpp
+  exact_gain_inversion_test.cpp
   boundary_layer_test.cpp
   sliding_mode_closed_loop_test.cpp
+  exact_inversion_closed_loop_test.cpp
   sliding_condition_test.cpp
   smc_tuning_test.cpp
   closed_loop.cpp

@@ -21,7 +21,20 @@ TEST(SmcTuning, DefaultsAreThePapersAndValid) {
   EXPECT_DOUBLE_EQ(t.eta_m_s3, 500.0);
   EXPECT_DOUBLE_EQ(t.gain_bound, 1.48);
   EXPECT_DOUBLE_EQ(t.g_factor, 0.32);
+  EXPECT_EQ(t.inversion, GainInversionKind::kPiecewise);
   EXPECT_EQ(validation_message(t), "");
+}
+
+TEST(SmcTuning, InversionOutsideTheEnumIsRejectedNamingTheAllowedValues) {
+  SmcTuning t;
+  t.inversion = GainInversionKind::kExact;
+  EXPECT_EQ(validation_message(t), "");
+  EXPECT_STREQ(to_string(GainInversionKind::kExact), "exact");
+  EXPECT_STREQ(to_string(GainInversionKind::kPiecewise), "piecewise");
+  t.inversion = static_cast<GainInversionKind>(2);  // e.g. a number off the wire
+  EXPECT_NE(validation_message(t).find("inversion = 2 is not one of: 0 (piecewise), 1 (exact)"),
+            std::string::npos)
+      << validation_message(t);
 }
 
 TEST(SmcTuning, RejectionNamesFieldValueAndRange) {

@@ -60,6 +60,17 @@ TEST_F(Tuning, AcceptedLinearTuningCarriesItsDesignAndKeepsTheRest) {
   EXPECT_EQ(d.tuning.smc.lambda_rad_s, current_.smc.lambda_rad_s);  // has_smc false: kept
 }
 
+TEST_F(Tuning, SmcGainsOverV1KeepTheInversionInForce) {
+  // isa::v1's SmcTuning has no inversion field: retuning the gains must not reset it.
+  current_.smc.inversion = control::GainInversionKind::kExact;
+  request_.has_smc = true;
+  request_.smc = {2.0 * M_PI * 40.0, 600.0, 1.5, 0.3};
+  const TuningDecision d = decide_tuning(request_, current_, service::State::kActive, model_);
+  ASSERT_TRUE(d.verdict.accepted()) << d.verdict.reason;
+  EXPECT_EQ(d.tuning.smc.eta_m_s3, 600.0);
+  EXPECT_EQ(d.tuning.smc.inversion, control::GainInversionKind::kExact);
+}
+
 TEST_F(Tuning, EnumerationsOutOfRangeAreRejected) {
   request_.demand_source = static_cast<isa_v1_DemandSource>(7);
   const TuningDecision d = decide_tuning(request_, current_, service::State::kHold, model_);

@@ -69,6 +69,23 @@ TEST(ServiceConfig, SampleFileLoads) {
   EXPECT_EQ(a.plant.geometry.stroke_m, 0.100);  // the plant file was loaded
 }
 
+TEST(ServiceConfig, SmcInversionIsAListedWord) {
+  EXPECT_EQ(load_service_config(kSamplePath).actuators.at(0).tuning.smc.inversion,
+            control::GainInversionKind::kPiecewise);
+  const ServiceConfig exact = parse_service_config(
+      edited("inversion: piecewise", "inversion: exact"), "test.yaml", kConfigDir);
+  EXPECT_EQ(exact.actuators.at(0).tuning.smc.inversion, control::GainInversionKind::kExact);
+  EXPECT_EQ(problems_of(edited("inversion: piecewise", "inversion: exact")), "");
+  EXPECT_PROBLEM(edited("inversion: piecewise", "inversion: newton"),
+                 "test.yaml: actuators[0].tuning.smc.inversion = 'newton' is not one of: "
+                 "piecewise, exact");
+  EXPECT_PROBLEM(edited("inversion: piecewise", "inversion: 1"),
+                 "actuators[0].tuning.smc.inversion = '1' is not one of: piecewise, exact");
+  EXPECT_PROBLEM(edited("        inversion: piecewise", ""),
+                 "actuators[0].tuning.smc.inversion is missing (expected one of: piecewise, "
+                 "exact)");
+}
+
 TEST(ServiceConfig, TextAndFileGiveTheSame) {
   const ServiceConfig c = parse_service_config(sample_text(), "sample", kConfigDir);
   EXPECT_EQ(c.actuators.at(0).plant_parameter_file,
@@ -104,7 +121,7 @@ TEST(ServiceConfig, UnknownKeysAreTypos) {
 }
 
 TEST(ServiceConfig, MissingKeysAreNamed) {
-  EXPECT_PROBLEM(edited("      g_factor: 0.32\n", ""),
+  EXPECT_PROBLEM(edited("        g_factor: 0.32\n", ""),
                  "actuators[0]: tuning.smc.g_factor is missing (expected a number in [0, 10])");
   EXPECT_PROBLEM(edited("    name: rig", ""), "actuators[0].name is missing");
   EXPECT_PROBLEM(edited("  late_policy: catch_up", ""),

@@ -51,6 +51,22 @@ duration_s: 0.5
   EXPECT_EQ(to_yaml(again), to_yaml(s));
 }
 
+TEST(ScenarioFile, SmcInversionIsAChoice) {
+  EXPECT_EQ(parse_scenario("", "empty.yaml").smc.inversion, control::GainInversionKind::kPiecewise);
+  const Scenario s =
+      parse_scenario("controller: {smc: {inversion: exact, eta_m_s3: 400}}", "s.yaml");
+  EXPECT_EQ(s.smc.inversion, control::GainInversionKind::kExact);
+  EXPECT_DOUBLE_EQ(s.smc.eta_m_s3, 400.0);
+  EXPECT_EQ(parse_scenario(to_yaml(s), "round trip").smc.inversion,
+            control::GainInversionKind::kExact);
+  EXPECT_NE(to_yaml(s).find("inversion: exact"), std::string::npos) << to_yaml(s);
+  const std::string what = error_of("controller: {smc: {inversion: newton}}");
+  EXPECT_NE(what.find("test.yaml: controller.smc.inversion = 'newton' is not one of: piecewise, "
+                      "exact"),
+            std::string::npos)
+      << what;
+}
+
 TEST(ScenarioFile, EveryProblemNamedAtOnce) {
   const std::string what = error_of(R"(
 duration_s: .nan

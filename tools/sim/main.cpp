@@ -19,7 +19,8 @@ namespace {
 
 // Flags override the scenario file's values (NaN / empty: keep).
 struct RunFlags {
-  std::string scenario_file, csv_path, json_path, params_file, controller, sensors, demand, shaping;
+  std::string scenario_file, csv_path, json_path, params_file, controller, sensors, demand, shaping,
+      inversion;
   double mass_kg = NAN, bulk_modulus_Pa = NAN, compliance_N_m = NAN, nominal_mass_kg = NAN,
          nominal_bulk_modulus_Pa = NAN, lambda_hz = NAN, eta_m_s3 = NAN, amplitude_mm = NAN,
          frequency_hz = NAN, pole_hz = NAN, duration_s = NAN;
@@ -47,6 +48,7 @@ int run_command(const RunFlags& f) {
   if (!std::isnan(f.lambda_hz))
     smc += "    lambda_rad_s: " + num(2.0 * std::numbers::pi * f.lambda_hz) + "\n";
   if (!std::isnan(f.eta_m_s3)) smc += "    eta_m_s3: " + num(f.eta_m_s3) + "\n";
+  if (!f.inversion.empty()) smc += "    inversion: " + f.inversion + "\n";
   if (!f.controller.empty()) controller += "  kind: " + f.controller + "\n";
   if (!nominal.empty()) controller += "  nominal:\n" + nominal;
   if (!smc.empty()) controller += "  smc:\n" + smc;
@@ -127,6 +129,7 @@ int main(int argc, char** argv) {
                   "the controller's nominal bulk modulus");
   run->add_option("--lambda-hz", flags.lambda_hz, "SMC lambda [Hz]");
   run->add_option("--eta-m-s3", flags.eta_m_s3, "SMC eta [m/s^3]");
+  run->add_option("--inversion", flags.inversion, "SMC gain inversion: piecewise or exact");
   run->add_option("--csv", flags.csv_path, "write the trace (CSV)");
   run->add_option("--csv-decimation", flags.decimation, "write every N-th period");
   run->add_option("--json", flags.json_path, "write the summary (JSON)");

@@ -43,6 +43,9 @@ constexpr std::array<Word<control::DemandSource>, 3> kDemandSourceWords{
     {{"raw", control::DemandSource::kRaw},
      {"linear_filter", control::DemandSource::kLinearFilter},
      {"constrained_trajectory", control::DemandSource::kConstrainedTrajectory}}};
+constexpr std::array<Word<control::GainInversionKind>, 2> kInversionWords{
+    {{"piecewise", control::GainInversionKind::kPiecewise},
+     {"exact", control::GainInversionKind::kExact}}};
 
 constexpr std::size_t kMaxNameLength = 32;  // Status.actuator_name is a string<32>
 
@@ -198,9 +201,15 @@ ActuatorConfig load_actuator(const YAML::Node& node, std::size_t index, const st
     word(tuning, "demand_source", where + "tuning.", kDemandSourceWords, problems,
          a.tuning.demand_source);
   }
+  const YAML::Node smc = child(tuning, "smc");
+  if (smc.IsMap()) {
+    word(smc, "inversion", where + "tuning.smc.", kInversionWords, problems,
+         a.tuning.smc.inversion);
+  }
 
   YAML::Node numbers = without(node, {"name", "backend", "safe_state", "plant_parameters"});
   if (tuning.IsMap()) numbers["tuning"] = without(tuning, {"controller", "demand_source"});
+  if (smc.IsMap()) numbers["tuning"]["smc"] = without(smc, {"inversion"});
   int id = 0;
   load_numbers(numbers, problems.origin() + ": actuators[" + std::to_string(index) + "]", problems,
                [&](FieldVisitor& v) { describe_actuator_numbers(a, id, v); });

@@ -61,20 +61,37 @@ ControlGainModel::ControlGainModel(const NominalModel& model)
   reference_gradient_ = (b_hat(reference, x_b) - b_hat(reference, x_t)) / (x_b - x_t);
 }
 
-double ControlGainModel::b_hat(const GainConditions& c, double u) const {
+double GainCurve::value(double u) const {
+  // Eq. (35) with Eq. (3): positive spool opens d (supply->1) and a (2->return).
+  const NominalModel& m = *model;
+  return c_d * m.land_d().area_m2(u) - c_c * m.land_c().area_m2(-u) + c_a * m.land_a().area_m2(u) -
+         c_b * m.land_b().area_m2(-u);
+}
+
+double GainCurve::slope(double u) const {
+  const NominalModel& m = *model;
+  return c_d * m.land_d().area_gradient_m2_m(u) + c_c * m.land_c().area_gradient_m2_m(-u) +
+         c_a * m.land_a().area_gradient_m2_m(u) + c_b * m.land_b().area_gradient_m2_m(-u);
+}
+
+GainCurve GainCurve::monotone() const {
+  return {model, std::max(c_d, 0.0), std::max(c_c, 0.0), std::max(c_a, 0.0), std::max(c_b, 0.0)};
+}
+
+GainCurve ControlGainModel::curve(const GainConditions& c) const {
   const NominalModel& m = *model_;
   const double p1 = c.chamber_pressure_1_Pa;
   const double p2 = c.chamber_pressure_2_Pa;
   const double ps = c.supply_pressure_Pa;
   const double pr = c.return_pressure_Pa;
-  // Eq. (3): positive spool opens d (supply->1) and a (2->return).
-  const double q1_in = orifice_.flow_m3_s(m.land_d().area_m2(u), ps - p1) -
-                       orifice_.flow_m3_s(m.land_c().area_m2(-u), p1 - pr);
-  const double q2_out = orifice_.flow_m3_s(m.land_a().area_m2(u), p2 - pr) -
-                        orifice_.flow_m3_s(m.land_b().area_m2(-u), ps - p2);
   const double beta_over_m = m.bulk_modulus_Pa() / m.mass_kg();
-  return beta_over_m * (m.piston_area_m2() / m.volume_1_m3(c.position_m) * q1_in +
-                        m.annulus_area_m2() / m.volume_2_m3(c.position_m) * q2_out);  // Eq. (35)
+  const double chamber_1 = beta_over_m * m.piston_area_m2() / m.volume_1_m3(c.position_m);
+  const double chamber_2 = beta_over_m * m.annulus_area_m2() / m.volume_2_m3(c.position_m);
+  // Flow per unit area of each land (Eq. 3), weighted by its chamber's term of Eq. (35).
+  return {model_, chamber_1 * orifice_.flow_m3_s(1.0, ps - p1),
+          chamber_1 * orifice_.flow_m3_s(1.0, p1 - pr),
+          chamber_2 * orifice_.flow_m3_s(1.0, p2 - pr),
+          chamber_2 * orifice_.flow_m3_s(1.0, ps - p2)};
 }
 
 PiecewiseGain ControlGainModel::linearise(const GainConditions& c) const {
@@ -86,12 +103,13 @@ PiecewiseGain ControlGainModel::linearise(const GainConditions& c) const {
   // Secant points, outwards from 0 on each side: {0, u_b1, u_b2, anchor}.
   const std::array<double, 4> positive = {0.0, pw.breakpoint_m[0], pw.breakpoint_m[1], anchor_3_};
   const std::array<double, 4> negative = {0.0, pw.breakpoint_m[2], pw.breakpoint_m[3], anchor_6_};
-  const double floor = kMinGradientFraction * reference_gradient_;
+  const double floor = min_gradient_1_s3_m();
+  const GainCurve gain = curve(c);
   const auto side = [&](const std::array<double, 4>& ends, int first_region, int first_value) {
     double value = 0.0;  // b_pw(0) = 0
     double b_previous = 0.0;
     for (int i = 0; i < 3; ++i) {
-      const double b_end = b_hat(c, ends[i + 1]);
+      const double b_end = gain.value(ends[i + 1]);
       const double secant = (b_end - (i == 0 ? 0.0 : b_previous)) / (ends[i + 1] - ends[i]);
       const double gradient = std::max(secant, floor);
       pw.gradient_1_s3_m[first_region + i] = gradient;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "isa/control/exact_gain_inversion.hpp"
+
 namespace isa::control {
 namespace {
 
@@ -15,10 +17,18 @@ double saturation(double x) {
   return std::clamp(x, -1.0, 1.0);
 }
 
+double exact_weight_of(GainInversionKind kind) {
+  return kind == GainInversionKind::kExact ? 1.0 : 0.0;
+}
+
 }  // namespace
 
 SlidingModeController::SlidingModeController(const NominalModel& model, const SmcTuning& tuning)
-    : model_(&model), gain_model_(model), active_(validated(tuning)), target_(tuning) {}
+    : model_(&model),
+      gain_model_(model),
+      active_(validated(tuning)),
+      target_(tuning),
+      exact_weight_(exact_weight_of(tuning.inversion)) {}
 
 void SlidingModeController::set_tuning(const SmcTuning& tuning) {
   target_ = validated(tuning);
@@ -36,6 +46,25 @@ void SlidingModeController::slew_tuning(double dt_s) {
   active_.eta_m_s3 += w * (target_.eta_m_s3 - active_.eta_m_s3);
   active_.gain_bound += w * (target_.gain_bound - active_.gain_bound);
   active_.g_factor += w * (target_.g_factor - active_.g_factor);
+  const double exact_target = exact_weight_of(target_.inversion);
+  exact_weight_ += w * (exact_target - exact_weight_);
+  if (std::abs(exact_target - exact_weight_) < kBlendSnap) {
+    exact_weight_ = exact_target;
+    active_.inversion = target_.inversion;
+  }
+}
+
+GainInverse SlidingModeController::invert(const GainConditions& conditions, double demanded) const {
+  if (exact_weight_ == 0.0)
+    return ControlGainModel::invert(gain_model_.linearise(conditions), demanded);
+  const GainInverse exact = ExactGainInversion::invert(gain_model_.curve(conditions), demanded,
+                                                       gain_model_.min_gradient_1_s3_m());
+  if (exact_weight_ == 1.0) return exact;
+  // A change of the inversion slewing: blend the spool positions.
+  const GainInverse piecewise =
+      ControlGainModel::invert(gain_model_.linearise(conditions), demanded);
+  return {piecewise.spool_m + exact_weight_ * (exact.spool_m - piecewise.spool_m),
+          exact_weight_ >= 0.5 ? exact.region : piecewise.region};
 }
 
 void SlidingModeController::reset(const Demand& d) {
@@ -70,12 +99,12 @@ SmcOutput SlidingModeController::step(const plant::SensorFrame& frame, const Sta
   const double phi = boundary_layer_.phi();
   const double k_bar = std::max(VaryingBoundaryLayer::k_bar(k_x, k_desired, lambda, phi, b), 0.0);
 
-  // Sec. 3.4: demanded b-hat, inverted on the six-region model of the live conditions.
+  // Sec. 3.4: demanded b-hat, inverted at the live conditions.
   const double demanded = u_hat + k_bar * saturation(s / phi);
   const GainConditions conditions{x.position_m, frame.chamber_pressure_1_Pa,
                                   frame.chamber_pressure_2_Pa, frame.supply_pressure_Pa,
                                   frame.return_pressure_Pa};
-  const GainInverse inverse = ControlGainModel::invert(gain_model_.linearise(conditions), demanded);
+  const GainInverse inverse = invert(conditions, demanded);
   const double range = model_->spool_range_m();
 
   SmcOutput out;

@@ -1,6 +1,18 @@
 #include "isa/control/smc_tuning.hpp"
 
+#include <string>
+
 namespace isa::control {
+
+const char* to_string(GainInversionKind kind) {
+  switch (kind) {
+    case GainInversionKind::kPiecewise:
+      return "piecewise";
+    case GainInversionKind::kExact:
+      return "exact";
+  }
+  return nullptr;
+}
 
 void SmcTuning::describe(config::FieldVisitor& v) {
   v.number("lambda_rad_s", lambda_rad_s, {1e-3, kMaxLambda_rad_s});
@@ -10,7 +22,15 @@ void SmcTuning::describe(config::FieldVisitor& v) {
 }
 
 void SmcTuning::validate() const {
-  config::validate_fields(*this, "smc tuning");
+  SmcTuning copy = *this;
+  config::RangeValidator validator("smc tuning");
+  copy.describe(validator);
+  if (to_string(inversion) == nullptr) {
+    // Only a value cast from a number (the wire) can be outside the enum.
+    validator.add_problem("inversion = " + std::to_string(static_cast<int>(inversion)) +
+                          " is not one of: 0 (piecewise), 1 (exact)");
+  }
+  validator.throw_if_problems();
 }
 
 }  // namespace isa::control

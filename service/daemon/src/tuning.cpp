@@ -42,8 +42,9 @@ TuningDecision decide_tuning(const isa_v1_TuningRequest& request, const ActiveTu
   }
   try {
     if (request.has_smc) {
+      // isa::v1 carries no inversion: the one in force stays.
       next.smc = {request.smc.lambda_rad_s, request.smc.eta_m_s3, request.smc.gain_bound,
-                  request.smc.g_factor};
+                  request.smc.g_factor, current.smc.inversion};
       config::validate_fields(next.smc, "smc");
     }
     if (request.has_linear) {

@@ -39,6 +39,9 @@ constexpr Names<DemandKind, 4> kDemandNames{{{"step", DemandKind::kStep},
 constexpr Names<Shaping, 3> kShapingNames{{{"raw", Shaping::kRaw},
                                            {"four_pole", Shaping::kFourPole},
                                            {"trajectory", Shaping::kTrajectory}}};
+constexpr Names<control::GainInversionKind, 2> kInversionNames{
+    {{"piecewise", control::GainInversionKind::kPiecewise},
+     {"exact", control::GainInversionKind::kExact}}};
 
 template <typename Enum, std::size_t N>
 const char* name_of(const Names<Enum, N>& names, Enum value) {
@@ -249,6 +252,7 @@ std::string to_yaml(const Scenario& scenario) {
   YamlWriter writer(root);
   copy.describe(writer);
   root["controller"]["kind"] = to_string(copy.controller);
+  root["controller"]["smc"]["inversion"] = control::to_string(copy.smc.inversion);
   root["demand"]["kind"] = to_string(copy.demand.kind);
   root["demand"]["shaping"] = to_string(copy.demand.shaping);
   YAML::Emitter out;
@@ -280,6 +284,10 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& origin)
   take_choice(user, "sensors", "", kSensorNames, scenario.sensors, origin, problems);
   take_choice(user["controller"], "kind", "controller", kControllerNames, scenario.controller,
               origin, problems);
+  if (user["controller"].IsMap()) {
+    take_choice(user["controller"]["smc"], "inversion", "controller.smc", kInversionNames,
+                scenario.smc.inversion, origin, problems);
+  }
   take_choice(user["demand"], "kind", "demand", kDemandNames, scenario.demand.kind, origin,
               problems);
   take_choice(user["demand"], "shaping", "demand", kShapingNames, scenario.demand.shaping, origin,

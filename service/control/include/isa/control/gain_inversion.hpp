@@ -30,7 +30,10 @@
 // of the law covers the model error there.
 //
 // The inversion follows the paper's pseudocode, with its typo corrected: in the X >= 0 branch
-// the second test compares with b-hat(x, u_b2), not u_b1. RT-safe.
+// the second test compares with b-hat(x, u_b2), not u_b1.
+//
+// Beyond the paper, exact_gain_inversion.hpp inverts Eq. (35) itself (GainCurve below);
+// SmcTuning::inversion selects which one the controller uses. RT-safe.
 #pragma once
 
 #include <array>
@@ -47,6 +50,25 @@ struct GainConditions {
   double chamber_pressure_2_Pa;
   double supply_pressure_Pa;
   double return_pressure_Pa;
+};
+
+// Eq. (35) at fixed live conditions. Each orifice flow is its land's area times a factor of
+// the land's pressure drop (Eq. 3), so b-hat is linear in the four areas:
+//   b-hat(u) = c_d A_d(u) - c_c A_c(-u) + c_a A_a(u) - c_b A_b(-u)
+//   c_d = beta/m A1/V1 q(Ps - P1),  c_c = beta/m A1/V1 q(P1 - Pr),
+//   c_a = beta/m A2/V2 q(P2 - Pr),  c_b = beta/m A2/V2 q(Ps - P2),
+// q(dP) the flow per unit area. Every area grows strictly with its opening (Eq. 2), so b-hat
+// strictly increases in u whenever no coefficient is negative and one is positive, i.e.
+// whenever both chamber pressures lie within [Pr, Ps] and Ps > Pr.
+struct GainCurve {
+  const NominalModel* model;
+  double c_d, c_c, c_a, c_b;  // [m/s^3 per m^2 of land area]
+
+  double value(double u) const;  // b-hat [m/s^3], Eq. (35)
+  double slope(double u) const;  // d b-hat / du [m/s^3 per m]
+  // The same with the negative coefficients (reversed pressure drops) set to zero: strictly
+  // increasing unless every coefficient is zero.
+  GainCurve monotone() const;
 };
 
 // Six-region piecewise linear b-hat (Eq. 36). Region numbers follow the paper: 1..3 for
@@ -71,13 +93,17 @@ class ControlGainModel {
   explicit ControlGainModel(const NominalModel& model);
 
   // Eq. (35), nonlinear in u.
-  double b_hat(const GainConditions& c, double u) const;
+  double b_hat(const GainConditions& c, double u) const { return curve(c).value(u); }
+  // Eq. (35) at the given conditions, to evaluate at many u.
+  GainCurve curve(const GainConditions& c) const;
   // Eq. (36) for the given conditions.
   PiecewiseGain linearise(const GainConditions& c) const;
   // The paper's pseudocode on the piecewise model.
   static GainInverse invert(const PiecewiseGain& pw, double x);
 
   double reference_gradient_1_s3_m() const { return reference_gradient_; }
+  // The least gradient either inversion assumes: kMinGradientFraction of the reference.
+  double min_gradient_1_s3_m() const { return kMinGradientFraction * reference_gradient_; }
   // Where the dual-gain secants end (region 3 > 0, region 6 < 0).
   double region_3_anchor_m() const { return anchor_3_; }
   double region_6_anchor_m() const { return anchor_6_; }

@@ -8,7 +8,9 @@
 //   G(x)   = g_factor beta/m (A1^2/V1 + A2^2/V2) |x2|                (Eq. 41)
 //   K-bar  = K(x) - K(x_d) + lambda phi / B, phi by VaryingBoundaryLayer   (Sec. 3.3)
 //   X      = u-hat + K-bar sat(s / phi)                              demanded b-hat (Eq. 34)
-//   u      = b-hat^-1(x, X) on the six-region model                  (Sec. 3.4)
+//   u      = b-hat^-1(x, X)                                          (Sec. 3.4)
+// inverted on the paper's six-region model (Eq. 36, gain_inversion.hpp) or, with
+// SmcTuning::inversion = kExact, on Eq. (35) itself (exact_gain_inversion.hpp).
 // K(x_d) is K at the desired state: u-hat(x_d) = y_d''' + g-hat(x_d), G(x_d) from y_d'.
 // K-bar is kept >= 0: a negative switching gain would push away from the surface.
 //
@@ -17,7 +19,12 @@
 //
 // Tuning changes are bumpless: a new tuning is staged and each parameter moves to it with a
 // first-order slew (time constant kTuningSlew_s), so s, K-bar and the spool demand change
-// smoothly rather than stepping at the switch.
+// smoothly rather than stepping at the switch. A change of the inversion is slewed the same
+// way: the spool demand is the blend (1 - w) u_piecewise + w u_exact, w slewing to 1 (exact)
+// or 0 (piecewise); both inverses are computed while w is between. The two differ by the
+// piecewise model's error (up to 13% of the spool beyond 2 x_t), which would otherwise step
+// the spool by up to tens of um. Once w is within kBlendSnap of its target it snaps there (a
+// residual step below 1e-6 of that difference) and active_tuning().inversion changes.
 #pragma once
 
 #include "isa/control/boundary_layer.hpp"
@@ -44,6 +51,7 @@ struct SmcOutput {
 class SlidingModeController {
  public:
   static constexpr double kTuningSlew_s = 0.01;
+  static constexpr double kBlendSnap = 1e-6;
 
   // `model` must outlive the controller. Throws config::ConfigError on a bad tuning.
   SlidingModeController(const NominalModel& model, const SmcTuning& tuning);
@@ -62,15 +70,20 @@ class SlidingModeController {
 
   const SmcTuning& active_tuning() const { return active_; }
   const SmcTuning& target_tuning() const { return target_; }
+  // The weight of the exact inverse in the spool demand: 0 piecewise, 1 exact, between
+  // while a change of the inversion slews.
+  double exact_inversion_weight() const { return exact_weight_; }
 
  private:
   double switching_gain(double equivalent_control, double g_term) const;
   void slew_tuning(double dt_s);
+  GainInverse invert(const GainConditions& conditions, double demanded) const;
 
   const NominalModel* model_;
   ControlGainModel gain_model_;
   SmcTuning active_;
   SmcTuning target_;
+  double exact_weight_;
   VaryingBoundaryLayer boundary_layer_;
   bool boundary_layer_ready_ = false;
 };

@@ -7,6 +7,16 @@
 
 namespace isa::control {
 
+// How the demanded b-hat is turned into a spool position (gain_inversion.hpp). Stable numbers:
+// configuration files and the IDL.
+enum class GainInversionKind : int {
+  kPiecewise = 0,  // "piecewise": the paper's six-region linear model (Eq. 36)
+  kExact = 1,      // "exact": Eq. (35) itself, solved by a bracketed Newton iteration
+};
+
+// "piecewise" | "exact" (nullptr for a value outside the enum).
+const char* to_string(GainInversionKind kind);
+
 struct SmcTuning {
   // Error-dynamics bandwidth: s = e'' + 2 lambda e' + lambda^2 e.
   double lambda_rad_s = 2.0 * std::numbers::pi * 45.0;
@@ -18,14 +28,19 @@ struct SmcTuning {
   double gain_bound = 1.48;
   // G(x) = g_factor * beta/m (A1^2/V1 + A2^2/V2) |x2| (Eq. 41).
   double g_factor = 0.32;
+  // The paper's piecewise inversion by default. A change is bumpless: the controller blends
+  // the two inverses with the same slew as the numbers (sliding_mode_controller.hpp).
+  GainInversionKind inversion = GainInversionKind::kPiecewise;
 
   // Above this the valve (200 Hz, 0.3 ms delay) makes the loop unstable long before; the
   // range still lets a user find the limit (paper: 50-55 Hz).
   static constexpr double kMaxLambda_rad_s = 2.0 * std::numbers::pi * 150.0;
 
-  // Describes the fields with their ranges (YAML loading and validation share it).
+  // Describes the numeric fields with their ranges (YAML loading and validation share it);
+  // `inversion` is a named choice, loaded by the configuration readers.
   void describe(config::FieldVisitor& visitor);
-  // Throws config::ConfigError naming each bad field, its value and the allowed range.
+  // Throws config::ConfigError naming each bad field, its value and the allowed range (or
+  // values, for `inversion`).
   void validate() const;
 };
 
