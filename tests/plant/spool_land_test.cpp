@@ -63,6 +63,8 @@ TEST(SpoolLand, AnalyticGradientMatchesFiniteDifference) {
     const double h = 1e-10;
     const double numeric = (land.area_m2(x + h) - land.area_m2(x - h)) / (2.0 * h);
     EXPECT_NEAR(land.area_gradient_m2_m(x), numeric, 1e-5 * std::abs(numeric) + 1e-15) << x;
+    // The combined evaluation gives the same area (to rounding).
+    EXPECT_NEAR(land.area_and_gradient(x).area_m2, land.area_m2(x), 1e-15 * land.area_m2(x)) << x;
   }
 }
 

@@ -6,12 +6,16 @@
 // sensor frames and demands are recorded, and the replay is checked to visit all six
 // inversion regions. BM_SmcUpdate replays the frames in order, one update per iteration
 // (the replay restarts, untimed, at the end of the trace); the Latency variant times each
-// update and reports its median, 99th percentile and maximum.
+// update and reports its median, 99th percentile and maximum. The Exact variants replay the
+// same trace with SmcTuning::inversion = kExact (Eq. 35 solved instead of the six-region
+// model of Eq. 36).
 #include <array>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
 #include <stdexcept>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "bench_support.hpp"
@@ -67,11 +71,13 @@ ControlTrace record() {
   return t;
 }
 
-void run_updates(benchmark::State& state, bool time_each) {
+void run_updates(benchmark::State& state, bool time_each, control::GainInversionKind inversion) {
   const ControlTrace& t = control_trace();
   const control::NominalModel model(plant::default_plant_params());
   control::StateEstimator estimator(model, control::StateEstimator::Params{});
-  control::SlidingModeController smc(model, control::SmcTuning{});
+  control::SmcTuning tuning;
+  tuning.inversion = inversion;
+  control::SlidingModeController smc(model, tuning);
   const double dt = t.params.integration.control_period_s;
   std::size_t k = 0;
   double sink = 0.0;
@@ -100,13 +106,21 @@ const ControlTrace& control_trace() {
 
 void register_control_benchmarks() {
   const auto updates = static_cast<benchmark::IterationCount>(control_trace().frames.size());
-  configure(benchmark::RegisterBenchmark("BM_SmcUpdate",
-                                         [](benchmark::State& s) { run_updates(s, false); }),
-            4 * updates, 10);
-  configure(benchmark::RegisterBenchmark("BM_SmcUpdateLatency",
-                                         [](benchmark::State& s) { run_updates(s, true); })
-                ->UseManualTime(),
-            4 * updates, 5);
+  using control::GainInversionKind;
+  for (const auto& [suffix, inversion] : {std::pair{"", GainInversionKind::kPiecewise},
+                                          std::pair{"Exact", GainInversionKind::kExact}}) {
+    const std::string name = std::string("BM_SmcUpdate") + suffix;
+    const std::string latency = name + "Latency";
+    configure(
+        benchmark::RegisterBenchmark(
+            name.c_str(), [inversion](benchmark::State& s) { run_updates(s, false, inversion); }),
+        4 * updates, 10);
+    configure(
+        benchmark::RegisterBenchmark(
+            latency.c_str(), [inversion](benchmark::State& s) { run_updates(s, true, inversion); })
+            ->UseManualTime(),
+        4 * updates, 5);
+  }
 }
 
 }  // namespace isa::bench

@@ -11,7 +11,8 @@ double solve_in_bracket(const GainCurve& b, double x, double lo, double f_lo, do
                         double f_hi) {
   double u = f_hi > f_lo ? lo - f_lo * (hi - lo) / (f_hi - f_lo) : lo;  // chord point
   for (int i = 0; i < ExactGainInversion::kNewtonSteps; ++i) {
-    const double f = b.value(u) - x;
+    const GainCurve::ValueAndSlope here = b.value_and_slope(u);
+    const double f = here.value_1_s3 - x;
     if (f < 0.0) {
       lo = u;
     } else if (f > 0.0) {
@@ -19,7 +20,7 @@ double solve_in_bracket(const GainCurve& b, double x, double lo, double f_lo, do
     } else {
       return u;
     }
-    const double newton = u - f / b.slope(u);
+    const double newton = u - f / here.slope_1_s3_m;
     u = newton >= lo && newton <= hi ? newton : 0.5 * (lo + hi);  // NaN bisects too
   }
   return u;

@@ -68,10 +68,15 @@ double GainCurve::value(double u) const {
          c_b * m.land_b().area_m2(-u);
 }
 
-double GainCurve::slope(double u) const {
+GainCurve::ValueAndSlope GainCurve::value_and_slope(double u) const {
   const NominalModel& m = *model;
-  return c_d * m.land_d().area_gradient_m2_m(u) + c_c * m.land_c().area_gradient_m2_m(-u) +
-         c_a * m.land_a().area_gradient_m2_m(u) + c_b * m.land_b().area_gradient_m2_m(-u);
+  const auto d = m.land_d().area_and_gradient(u);
+  const auto c = m.land_c().area_and_gradient(-u);
+  const auto a = m.land_a().area_and_gradient(u);
+  const auto b = m.land_b().area_and_gradient(-u);
+  return {c_d * d.area_m2 - c_c * c.area_m2 + c_a * a.area_m2 - c_b * b.area_m2,
+          c_d * d.gradient_m2_m + c_c * c.gradient_m2_m + c_a * a.gradient_m2_m +
+              c_b * b.gradient_m2_m};
 }
 
 GainCurve GainCurve::monotone() const {

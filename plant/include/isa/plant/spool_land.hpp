@@ -38,8 +38,30 @@ class SpoolLand {
     return p.area_gradient_m2_m * ((p.dual_gain_breakpoint_m - p.overlap_m) +
                                    p.gain_ratio * (x - p.dual_gain_breakpoint_m));
   }
-  // d(area_m2)/d(opening) [m^2/m], used by the controller's gain linearisation.
-  double area_gradient_m2_m(double opening_m) const;
+  struct AreaAndGradient {
+    double area_m2;
+    double gradient_m2_m;
+  };
+  // area_m2 and its derivative d(area_m2)/d(opening) [m^2/m] from one evaluation of the edge
+  // (the controller's exact gain inversion needs both at every Newton step).
+  AreaAndGradient area_and_gradient(double opening_m) const {
+    const LandParams& p = params_;
+    const double a = edge_area_m2(opening_m);
+    double edge_gradient = p.area_gradient_m2_m;
+    if (opening_m <= p.leakage_breakpoint_m) {
+      edge_gradient = leakage_exponent_1_m_ * a;
+    } else if (opening_m > p.dual_gain_breakpoint_m) {
+      edge_gradient = p.gain_ratio * p.area_gradient_m2_m;
+    }
+    // Eq. (2c) and d/da [a s / sqrt(a^2 + s^2)] = s^3 / (a^2 + s^2)^(3/2)
+    const double r = a * a + saturation_area_sq_m4_;
+    const double s_over_root = p.saturation_area_m2 / std::sqrt(r);
+    return {a * s_over_root, edge_gradient * s_over_root * saturation_area_sq_m4_ / r};
+  }
+  // d(area_m2)/d(opening) [m^2/m].
+  double area_gradient_m2_m(double opening_m) const {
+    return area_and_gradient(opening_m).gradient_m2_m;
+  }
 
   const LandParams& params() const { return params_; }
 

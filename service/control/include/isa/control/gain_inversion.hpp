@@ -64,8 +64,13 @@ struct GainCurve {
   const NominalModel* model;
   double c_d, c_c, c_a, c_b;  // [m/s^3 per m^2 of land area]
 
+  struct ValueAndSlope {
+    double value_1_s3;    // b-hat [m/s^3]
+    double slope_1_s3_m;  // d b-hat / du [m/s^3 per m]
+  };
   double value(double u) const;  // b-hat [m/s^3], Eq. (35)
-  double slope(double u) const;  // d b-hat / du [m/s^3 per m]
+  ValueAndSlope value_and_slope(double u) const;
+  double slope(double u) const { return value_and_slope(u).slope_1_s3_m; }
   // The same with the negative coefficients (reversed pressure drops) set to zero: strictly
   // increasing unless every coefficient is zero.
   GainCurve monotone() const;
