@@ -162,6 +162,34 @@ TEST_F(ExactGainInversionTest, AgreesWithAnIndependentBisection) {
   std::cout << "exact inversion vs bisection to 1e-15 m: worst difference " << worst_m << " m\n";
 }
 
+TEST_F(ExactGainInversionTest, SolvesTheMonotoneCurveForRandomConditionsAndDemands) {
+  // 200000 seeded cases, chamber pressures also beyond the rails (reversed drops) and demands
+  // also out of reach: the result is the root of the monotone curve inside the range, or
+  // outside the range on the demand's side.
+  std::mt19937_64 rng(kSeed + 2);
+  std::uniform_real_distribution<double> position(0.0, 0.1);
+  std::uniform_real_distribution<double> pressure(0.0, 1.1 * kSupply_Pa);
+  std::uniform_real_distribution<double> unit(-1.5, 1.5);
+  for (int i = 0; i < 200000; ++i) {
+    const GainConditions c{position(rng), pressure(rng), pressure(rng), kSupply_Pa, kReturn_Pa};
+    const GainCurve monotone = gain.curve(c).monotone();
+    const double low = monotone.value(-range);
+    const double high = monotone.value(range);
+    const double x = unit(rng) * std::max(std::abs(low), std::abs(high));
+    const GainInverse inverse = exact(c, x);
+    ASSERT_TRUE(std::isfinite(inverse.spool_m)) << "seed " << kSeed + 2 << ", case " << i;
+    if (x > high) {
+      ASSERT_GT(inverse.spool_m, range) << "seed " << kSeed + 2 << ", case " << i;
+    } else if (x < low) {
+      ASSERT_LT(inverse.spool_m, -range) << "seed " << kSeed + 2 << ", case " << i;
+    } else {
+      ASSERT_LE(std::abs(inverse.spool_m), range) << "seed " << kSeed + 2 << ", case " << i;
+      ASSERT_NEAR(monotone.value(inverse.spool_m), x, 1e-14 * std::max(std::abs(low), high))
+          << "seed " << kSeed + 2 << ", case " << i;
+    }
+  }
+}
+
 TEST_F(ExactGainInversionTest, BeyondTheFullSpoolItExtrapolatesOutsideTheRange) {
   for (const GainConditions& c : conditions(50)) {
     const double high = gain.b_hat(c, range);
