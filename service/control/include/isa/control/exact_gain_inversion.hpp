@@ -2,12 +2,14 @@
 //   b-hat(x, u) = X                                                      (Eq. 35)
 // itself, rather than on the six-region model of Eq. (36) (gain_inversion.hpp).
 //
-// b-hat strictly increases in u at the live conditions (GainCurve), so one root exists and a
-// bracketed solve finds it. The bracket is the land region (Eq. 2) that holds the root: the
-// side of u = 0 from the sign of X - b-hat(0), then the breakpoints u_b1, u_b2 (or u_b3, u_b4)
-// and the spool range end, at most four evaluations. Inside one region b-hat is smooth, so
-// Newton's method from the chord point converges fast; each step that would leave the
-// bracket is replaced by bisection, and the bracket shrinks with every evaluation. A fixed
+// With both chamber pressures between return and supply, b-hat strictly increases in u
+// (GainCurve), so one root exists and a bracketed solve finds it. The bracket is the land
+// region (Eq. 2) that holds the root: the side of u = 0 from the sign of X - b-hat(0), then
+// the breakpoints u_b1, u_b2 (or u_b3, u_b4) and the spool range end, at most four
+// evaluations. Inside one region b-hat is smooth (when all lands share their breakpoints, as
+// in the parameter file), so Newton's method from the chord point converges fast; each step
+// that would leave the bracket is replaced by bisection (which also copes with a kink of a
+// land with other breakpoints), and the bracket shrinks with every evaluation. A fixed
 // number of steps (kNewtonSteps) reaches the root to rounding over the whole operating range
 // (tests/control/exact_gain_inversion_test.cpp), so the cost is bounded: RT-safe and
 // allocation-free.

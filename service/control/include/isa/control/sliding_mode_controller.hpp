@@ -22,9 +22,10 @@
 // smoothly rather than stepping at the switch. A change of the inversion is slewed the same
 // way: the spool demand is the blend (1 - w) u_piecewise + w u_exact, w slewing to 1 (exact)
 // or 0 (piecewise); both inverses are computed while w is between. The two differ by the
-// piecewise model's error (up to 13% of the spool beyond 2 x_t), which would otherwise step
-// the spool by up to tens of um. Once w is within kBlendSnap of its target it snaps there (a
-// residual step below 1e-6 of that difference) and active_tuning().inversion changes.
+// piecewise model's error (up to 13% of b-hat beyond 2 x_t): unblended, a switch while moving
+// steps the spool by some 20 um in one period (tests/control/
+// exact_inversion_closed_loop_test.cpp). Once w is within kBlendSnap of its target it snaps
+// there (a residual step below 1e-6 of that difference) and active_tuning().inversion changes.
 #pragma once
 
 #include "isa/control/boundary_layer.hpp"
