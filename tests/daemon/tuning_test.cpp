@@ -6,6 +6,7 @@
 
 #include <cmath>
 
+#include "isa/idl/v1_compat.hpp"
 #include "isa/plant/parameters.hpp"
 
 namespace isa::daemon {
@@ -60,12 +61,34 @@ TEST_F(Tuning, AcceptedLinearTuningCarriesItsDesignAndKeepsTheRest) {
   EXPECT_EQ(d.tuning.smc.lambda_rad_s, current_.smc.lambda_rad_s);  // has_smc false: kept
 }
 
-TEST_F(Tuning, SmcGainsOverV1KeepTheInversionInForce) {
-  // isa::v1's SmcTuning has no inversion field: retuning the gains must not reset it.
-  current_.smc.inversion = control::GainInversionKind::kExact;
+TEST_F(Tuning, SmcInversionIsTakenFromTheRequestAndChecked) {
   request_.has_smc = true;
-  request_.smc = {2.0 * M_PI * 40.0, 600.0, 1.5, 0.3};
-  const TuningDecision d = decide_tuning(request_, current_, service::State::kActive, model_);
+  request_.smc = {2.0 * M_PI * 40.0, 600.0, 1.5, 0.3, isa_v2_INVERSION_EXACT};
+  TuningDecision d = decide_tuning(request_, current_, service::State::kActive, model_);
+  ASSERT_TRUE(d.verdict.accepted()) << d.verdict.reason;
+  EXPECT_EQ(d.tuning.smc.eta_m_s3, 600.0);
+  EXPECT_EQ(d.tuning.smc.inversion, control::GainInversionKind::kExact);
+  isa_v2_SmcTuning published{};
+  to_idl(d.tuning.smc, published);
+  EXPECT_EQ(published.inversion, isa_v2_INVERSION_EXACT);
+
+  request_.smc.inversion = static_cast<isa_v2_GainInversion>(2);
+  d = decide_tuning(request_, current_, service::State::kActive, model_);
+  EXPECT_EQ(d.verdict.code, isa_v2_RESULT_REJECTED_INVALID);
+  EXPECT_NE(d.verdict.reason.find("inversion = 2"), std::string::npos) << d.verdict.reason;
+}
+
+TEST_F(Tuning, SmcGainsOverV1KeepTheInversionInForce) {
+  // isa::v1's SmcTuning has no inversion field: the service converts a v1 request with the
+  // inversion in force, so retuning the gains does not reset it.
+  current_.smc.inversion = control::GainInversionKind::kExact;
+  isa_v1_TuningRequest v1{};
+  v1.controller_kind = isa_v1_CONTROLLER_SLIDING_MODE;
+  v1.demand_source = isa_v1_DEMAND_LINEAR_FILTER;
+  v1.has_smc = true;
+  v1.smc = {2.0 * M_PI * 40.0, 600.0, 1.5, 0.3};
+  const TuningDecision d = decide_tuning(idl::to_v2(v1, isa_v2_INVERSION_EXACT), current_,
+                                         service::State::kActive, model_);
   ASSERT_TRUE(d.verdict.accepted()) << d.verdict.reason;
   EXPECT_EQ(d.tuning.smc.eta_m_s3, 600.0);
   EXPECT_EQ(d.tuning.smc.inversion, control::GainInversionKind::kExact);

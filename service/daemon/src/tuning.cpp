@@ -42,10 +42,13 @@ TuningDecision decide_tuning(const isa_v2_TuningRequest& request, const ActiveTu
   }
   try {
     if (request.has_smc) {
-      // isa::v1 carries no inversion: the one in force stays.
+      // A request from isa::v1 (no inversion field) arrives with the inversion in force
+      // (idl::to_v2), so it keeps it. An out-of-range value is caught by validate().
       next.smc = {request.smc.lambda_rad_s, request.smc.eta_m_s3, request.smc.gain_bound,
-                  request.smc.g_factor, current.smc.inversion};
+                  request.smc.g_factor,
+                  static_cast<control::GainInversionKind>(request.smc.inversion)};
       config::validate_fields(next.smc, "smc");
+      next.smc.validate();
     }
     if (request.has_linear) {
       next.linear = {request.linear.damping_ratio, request.linear.phase_margin_rad,
@@ -65,6 +68,7 @@ void to_idl(const control::SmcTuning& in, isa_v2_SmcTuning& out) {
   out.eta_m_s3 = in.eta_m_s3;
   out.gain_bound = in.gain_bound;
   out.g_factor = in.g_factor;
+  out.inversion = static_cast<isa_v2_GainInversion>(in.inversion);
 }
 
 void to_idl(const control::LinearTuning& in, isa_v2_LinearTuning& out) {
