@@ -2,6 +2,8 @@
 // (as one built from idl/isa.idl before v2 existed) reads Telemetry and Status, claims,
 // commands and tunes, and is answered on the v1 topics; with dds.publish_v1: false the
 // service is silent on them.
+#include <cmath>
+
 #include "isa/idl/bounded_text.hpp"
 #include "service_fixture.hpp"
 
@@ -104,6 +106,59 @@ TEST_F(ServiceProcess, V1ClientReadsClaimsCommandsAndTunes) {
            s.service_pid == static_cast<std::uint32_t>(pid_) && s.service_instance_id != 0 &&
            s.service_host[0] != '\0';
   }));
+}
+
+// v2 selects the SMC's gain inversion; Status shows it on v2; a v1 retune of the gains keeps
+// it (v1 cannot name it).
+TEST_F(ServiceProcess, GainInversionSelectedOverV2IsKeptByAV1Retune) {
+  start_service();
+  TestClient owner(domain_, kClientId, "v2-owner");
+  ASSERT_TRUE(owner.connect(20s));
+  ASSERT_TRUE(owner.ownership(isa_v2_OWNERSHIP_CLAIM));
+  isa_v2_TuningRequest tune{};
+  tune.actuator_id = kActuatorId;
+  tune.controller_kind = isa_v2_CONTROLLER_SLIDING_MODE;
+  tune.demand_source = isa_v2_DEMAND_CONSTRAINED_TRAJECTORY;
+  tune.has_smc = true;
+  tune.smc = {2 * M_PI * 40.0, 500.0, 1.48, 0.32, isa_v2_INVERSION_EXACT};
+  const auto tuned = owner.tune(tune);
+  ASSERT_TRUE(tuned);
+  ASSERT_EQ(tuned->code, isa_v2_RESULT_ACCEPTED) << tuned->reason;
+  ASSERT_TRUE(owner.wait_status(5s, [](const isa_v2_Status& s) {
+    return s.smc.inversion == isa_v2_INVERSION_EXACT;
+  })) << "Status does not show the exact inversion";
+  ASSERT_TRUE(owner.ownership(isa_v2_OWNERSHIP_RELEASE));
+
+  V1Client c(domain_);
+  ASSERT_TRUE(c.ownership.wait_for_readers(1, DDS_SECS(20)));
+  ASSERT_TRUE(c.tuning.wait_for_readers(1, DDS_SECS(20)));
+  isa_v1_OwnershipRequest claim{};
+  claim.actuator_id = kActuatorId;
+  claim.client_id = kClientId + 7;
+  claim.request_id = 1;
+  claim.action = isa_v1_OWNERSHIP_CLAIM;
+  ASSERT_EQ(c.ownership.write(claim), DDS_RETCODE_OK);
+  ASSERT_TRUE(wait_for(c.ownership_status, c.participant, 10s, [](const isa_v1_OwnershipStatus& o) {
+    return o.owner_client_id == kClientId + 7;
+  }));
+  isa_v1_TuningRequest v1{};
+  v1.actuator_id = kActuatorId;
+  v1.client_id = kClientId + 7;
+  v1.request_id = 2;
+  v1.controller_kind = isa_v1_CONTROLLER_SLIDING_MODE;
+  v1.demand_source = isa_v1_DEMAND_CONSTRAINED_TRAJECTORY;
+  v1.has_smc = true;
+  v1.smc = {2 * M_PI * 42.0, 450.0, 1.48, 0.32};
+  ASSERT_EQ(c.tuning.write(v1), DDS_RETCODE_OK);
+  std::optional<isa_v1_TuningResult> result;
+  ASSERT_TRUE(wait_for(c.tuning_results, c.participant, 10s, [&](const isa_v1_TuningResult& r) {
+    if (r.client_id == kClientId + 7 && r.request_id == 2) result = r;
+    return result.has_value();
+  }));
+  ASSERT_EQ(result->code, isa_v1_RESULT_ACCEPTED) << result->reason;
+  EXPECT_TRUE(owner.wait_status(5s, [](const isa_v2_Status& s) {
+    return std::abs(s.smc.eta_m_s3 - 450.0) < 1e-9 && s.smc.inversion == isa_v2_INVERSION_EXACT;
+  })) << "the v1 retune reset the inversion";
 }
 
 TEST_F(ServiceProcess, PublishV1OffLeavesTheV1TopicsSilent) {
