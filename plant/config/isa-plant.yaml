@@ -30,12 +30,16 @@ valve:
   spool_range_m: 0.6e-3                 # [paper] Table 4, +/-
   natural_frequency_rad_s: 1256.6370614359173  # [assumed] 2 pi 200 Hz; puts the SMC lambda limit at 50-55 Hz
   damping_ratio: 0.7                    # [assumed]
-  # delay_s [assumed], calibrated: isa-parameters.md gives 0.3 ms for the whole command-to-
-  # spool delay of a loop that did not model its 100 us sample delay; ours does (the command
-  # computed from the frame at t_k acts from t_k), so the valve itself gets 0.2 ms. That
-  # reproduces the calibration targets with the Table 4 sensors and the state estimator:
-  # lambda = 45 Hz steps with ~1% overshoot, the lambda stability limit between 50 and 55 Hz
-  # (tests/control/sliding_mode_closed_loop_test.cpp). With 0.3 ms the limit falls below 50 Hz.
+  # delay_s [assumed]: a value chosen so that the paper's own piecewise inversion of b-hat
+  # (Eq. 36, six regions) reproduces its lambda stability limit of 50-55 Hz (Sec. 4.1, Fig. 7)
+  # with the Table 4 sensors and the state estimator: the study finds 54.5 Hz, and lambda =
+  # 45 Hz steps with ~1% overshoot (tests/control/sliding_mode_closed_loop_test.cpp). It is
+  # not a measurement and not a correction for a sample delay: the command computed at t_k
+  # acts from t_k + delay_s here exactly as in a model with the 0.3 ms of isa-parameters.md.
+  # With 0.3 ms the piecewise inversion's lambda limit falls to ~49.4 Hz (below the paper's
+  # range); what costs the margin is the piecewise inversion, not the delay alone: an exact
+  # inversion of the same b-hat model keeps the limit near 55 Hz at 0.3 ms. The study report
+  # (tools/sim/report/report.md) shows both delays with both inversions.
   delay_s: 0.2e-3
   rate_limit_m_s: 0.15                  # [assumed] R_lim, half stroke in 4 ms
   # Lands (Eq. 2-3): d supply->chamber 1 and a chamber 2->return open with positive spool

@@ -37,6 +37,7 @@ actuators:
         damping_ratio: 0.7
         phase_margin_rad: 1.0471975511965976  # 60 deg
         dual_gain_compensation: true
+        incremental_velocity_gain: false      # Kv: false = Eq. 39 v(x_b)/x_b, true = slope over [x_t, x_b]
     soft_limits:                  # positions from the retracted end stop, inside the stroke
       min_position_m: 0.005
       max_position_m: 0.095

@@ -211,13 +211,17 @@ TEST(LinearControllerDesign, GainsComeFromTheNominalModel) {
 }
 
 TEST(LinearControllerDesign, VelocityGainMatchesThePlant) {
-  // Kv against the nonlinear plant: hold the spool at two openings in the linear region
-  // (no load, mid-stroke) and take the secant of the mean steady velocities. Friction (viscous
-  // 300 N s/m, Coulomb 40 N) and leakage are in the plant, not in Kv: they cost < 3%.
+  // Kv against the nonlinear plant: hold the spool (no load, mid-stroke) and measure the mean
+  // steady velocity. Eq. 39 (the default): v(x_b) / x_b at the dual-gain breakpoint; the
+  // incremental option: the secant of two openings inside the linear region. Friction
+  // (viscous 300 N s/m, Coulomb 40 N) and leakage are in the plant, not in Kv: they cost < 3%.
   plant::PlantParams p = plant::default_plant_params();
   p.sensors.ideal = true;
   const NominalModel model(p);
-  const LinearDesign d = design_linear_controller(model, LinearTuning{});
+  LinearTuning incremental;
+  incremental.incremental_velocity_gain = true;
+  const LinearDesign paper = design_linear_controller(model, LinearTuning{});
+  const LinearDesign slope = design_linear_controller(model, incremental);
   const auto mean_velocity = [&](double spool_m) {
     plant::SimulatedPlant sim(p, 0.05);
     double y0 = 0.0;
@@ -228,16 +232,32 @@ TEST(LinearControllerDesign, VelocityGainMatchesThePlant) {
     }
     return (sim.state()[plant::kPistonPosition] - y0) / 0.04;
   };
+  const double x_b = p.valve.land_d.dual_gain_breakpoint_m;
   for (double sign : {1.0, -1.0}) {
+    const bool extension = sign > 0;
+    const double steady = mean_velocity(x_b * sign) / (x_b * sign);
     const double lo = 0.05e-3 * sign;
     const double hi = 0.14e-3 * sign;
-    const double gain = (mean_velocity(hi) - mean_velocity(lo)) / (hi - lo);
-    const double designed =
-        sign > 0 ? d.extension_velocity_gain_1_s : d.retraction_velocity_gain_1_s;
-    std::printf("velocity gain %s: plant %.1f 1/s, design %.1f 1/s\n",
-                sign > 0 ? "extension" : "retraction", gain, designed);
-    EXPECT_NEAR(gain / designed, 1.0, 0.03);
+    const double secant = (mean_velocity(hi) - mean_velocity(lo)) / (hi - lo);
+    const double designed_paper =
+        extension ? paper.extension_velocity_gain_1_s : paper.retraction_velocity_gain_1_s;
+    const double designed_slope =
+        extension ? slope.extension_velocity_gain_1_s : slope.retraction_velocity_gain_1_s;
+    std::printf(
+        "velocity gain %s: plant v(x_b)/x_b %.1f 1/s, Eq. 39 design %.1f; plant secant %.1f 1/s, "
+        "incremental design %.1f\n",
+        extension ? "extension" : "retraction", steady, designed_paper, secant, designed_slope);
+    // The plant's v(x)/x runs 2-4% above the land model's at the breakpoint (measured 506.9
+    // vs 489.1 extension, 500.6 vs 491.9 retraction): its steady velocity sits a constant
+    // ~2.6 mm/s above the frictionless model's over the linear region (the secants below agree
+    // within 1%), an offset a secant from the origin sees and a slope does not.
+    EXPECT_NEAR(steady / designed_paper, 1.0, 0.04);
+    EXPECT_NEAR(secant / designed_slope, 1.0, 0.03);
   }
+  // The overlap makes the secant from the origin the smaller gain: Kp and Ka scale with 1/Kv.
+  EXPECT_LT(paper.velocity_gain_1_s, slope.velocity_gain_1_s);
+  EXPECT_NEAR(paper.proportional_gain / slope.proportional_gain,
+              slope.velocity_gain_1_s / paper.velocity_gain_1_s, 1e-9);
 }
 
 TEST(LinearControllerDesign, MarginsWithValveDelayAndHold) {

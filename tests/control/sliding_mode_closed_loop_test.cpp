@@ -49,18 +49,19 @@ TEST(SlidingModeClosedLoop, SettlingShrinksAsLambdaRisesTo45Hz) {
   EXPECT_GT(settle_38, settle_45);
 }
 
-TEST(SlidingModeClosedLoop, StableAt45HzAndLimitedByTheValveAbove50Hz) {
-  // The project's one instability criterion (isa::sim::is_unstable: a sustained or growing
-  // oscillation, not a decay).
-  EXPECT_FALSE(sim::is_unstable(step_at(45.0)));
-  // The first unstable lambda on a 5 Hz grid above 50 Hz (the valve, 200 Hz with its delay,
-  // limits it; paper: between 50 and 55 Hz).
-  double first_unstable_hz = 0.0;
-  for (double hz = 55.0; hz <= 100.0 && first_unstable_hz == 0.0; hz += 5.0) {
-    if (sim::is_unstable(step_at(hz))) first_unstable_hz = hz;
+// The paper's Sec. 4.1 claim, both sides: performance deteriorates between lambda = 50 and
+// 55 Hz "to the point where it was on the limit of stability". With the project's one
+// instability criterion (isa::sim::is_unstable: a sustained or growing oscillation, not a
+// decay): stable at and below the lower bound, unstable above the upper one. The valve
+// (200 Hz, zeta 0.7, its assumed 0.2 ms delay; plant/config/isa-plant.yaml) sets the limit
+// with the paper's piecewise inversion (54.5 Hz in the study).
+TEST(SlidingModeClosedLoop, StableAtAndBelow50HzUnstableAbove55Hz) {
+  for (double hz : {40.0, 45.0, 50.0}) {
+    EXPECT_FALSE(sim::is_unstable(step_at(hz))) << "lambda " << hz << " Hz";
   }
-  EXPECT_GT(first_unstable_hz, 50.0);
-  EXPECT_LE(first_unstable_hz, 70.0);
+  for (double hz : {56.0, 60.0, 70.0}) {
+    EXPECT_TRUE(sim::is_unstable(step_at(hz))) << "lambda " << hz << " Hz";
+  }
 }
 
 }  // namespace

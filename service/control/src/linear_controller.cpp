@@ -20,9 +20,11 @@ double steady_velocity(double kv, double ps, double pr, double area_in, double a
   return kv * std::sqrt(std::max(drive, 0.0) / resistance);
 }
 
-// Secant of v(opening) across the linear region of `inlet` [x_t, x_b].
+// Kv of one direction (header): v(x_b) / x_b (Eq. 39), or the slope of v(opening) across the
+// linear region [x_t, x_b] of `inlet`.
 double velocity_gain(const NominalModel& model, const plant::SpoolLand& inlet,
-                     const plant::SpoolLand& outlet, double area_in, double area_out) {
+                     const plant::SpoolLand& outlet, double area_in, double area_out,
+                     bool incremental) {
   const plant::FluidParams& fluid = model.params().fluid;
   const auto velocity = [&](double x) {
     return steady_velocity(model.flow_constant(), fluid.supply_pressure_Pa,
@@ -31,6 +33,7 @@ double velocity_gain(const NominalModel& model, const plant::SpoolLand& inlet,
   };
   const double x_t = inlet.params().leakage_breakpoint_m;
   const double x_b = inlet.params().dual_gain_breakpoint_m;
+  if (!incremental) return velocity(x_b) / x_b;
   return (velocity(x_b) - velocity(x_t)) / (x_b - x_t);
 }
 
@@ -44,6 +47,7 @@ void LinearTuning::describe(config::FieldVisitor& v) {
   v.number("damping_ratio", damping_ratio, {0.1, 2.0});
   v.number("phase_margin_rad", phase_margin_rad, {10.0 * kDegree, 85.0 * kDegree});
   v.flag("dual_gain_compensation", dual_gain_compensation);
+  v.flag("incremental_velocity_gain", incremental_velocity_gain);
 }
 
 void LinearTuning::validate() const {
@@ -68,8 +72,11 @@ LinearDesign design_linear_controller(const NominalModel& model, const LinearTun
   d.open_loop_damping = c / (2.0 * d.natural_frequency_rad_s);
 
   // Eq. (39): Kv from the land model (header).
-  d.extension_velocity_gain_1_s = velocity_gain(model, model.land_d(), model.land_a(), a1, a2);
-  d.retraction_velocity_gain_1_s = velocity_gain(model, model.land_b(), model.land_c(), a2, a1);
+  const bool incremental = tuning.incremental_velocity_gain;
+  d.extension_velocity_gain_1_s =
+      velocity_gain(model, model.land_d(), model.land_a(), a1, a2, incremental);
+  d.retraction_velocity_gain_1_s =
+      velocity_gain(model, model.land_b(), model.land_c(), a2, a1, incremental);
   d.velocity_gain_1_s = 0.5 * (d.extension_velocity_gain_1_s + d.retraction_velocity_gain_1_s);
   const double kv = d.velocity_gain_1_s;
   const double wn = d.natural_frequency_rad_s;

@@ -47,8 +47,10 @@ TuningDecision decide_tuning(const isa_v1_TuningRequest& request, const ActiveTu
       config::validate_fields(next.smc, "smc");
     }
     if (request.has_linear) {
+      // isa::v1 carries no Kv choice: the one in force stays.
       next.linear = {request.linear.damping_ratio, request.linear.phase_margin_rad,
-                     request.linear.dual_gain_compensation};
+                     request.linear.dual_gain_compensation,
+                     current.linear.incremental_velocity_gain};
       next.linear_design = control::design_linear_controller(model, next.linear);
     }
   } catch (const config::ConfigError& error) {

@@ -60,7 +60,7 @@ struct ServovalveParams {
   double spool_range_m = 0.6e-3;  // Table 4: +/- range; demands are clamped to it
   double natural_frequency_rad_s = 2.0 * 3.14159265358979323846 * 200.0;  // omega_s
   double damping_ratio = 0.7;                                             // zeta_s
-  double delay_s = 0.2e-3;       // tau, calibrated (see the YAML)
+  double delay_s = 0.2e-3;       // tau, assumed: gives the paper's lambda limit (see the YAML)
   double rate_limit_m_s = 0.15;  // R_lim
   // Lands named as in Eq. (3): d supply->1, c 1->return, b supply->2, a 2->return.
   LandParams land_a, land_b, land_c, land_d;

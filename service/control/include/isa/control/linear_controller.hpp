@@ -21,9 +21,19 @@
 // retraction through lands b (supply -> 2) and c (1 -> return):
 //   v_ret(x) = kv sqrt((Ps A2 - Pr A1) / (A2^3/A_b(x)^2 + A1^3/A_c(x)^2)),
 // with the lands' effective areas (Eq. 2, series body orifice included; the closed lands'
-// leakage neglected). Kv is the mean of the two secant slopes between the leakage breakpoint
-// x_t and the dual-gain breakpoint x_b, [v(x_b) - v(x_t)] / (x_b - x_t): the small-signal
-// gain of the linear region (the overlap is an offset, not a gain).
+// leakage neglected). Kv is the mean of the two directions' gains, by default the paper's
+// Eq. 39 read literally: steady velocity over steady spool at the dual-gain breakpoint x_b,
+//   Kv = v(x_b) / x_b                                  (~487 1/s with the shipped lands)
+// the largest spool the linear region allows, so the whole region is covered by one secant
+// from the origin. Option `incremental_velocity_gain`: the slope of v across the linear
+// region, [v(x_b) - v(x_t)] / (x_b - x_t) (x_t the leakage breakpoint; ~525 1/s): the
+// small-signal gain there, which treats the overlap as an offset rather than a gain loss.
+// Why the paper's by default: it is the paper's design rule, and it is what reproduces its
+// linear baseline. Kv enters Ka and Kp only as 1/Kv, so the smaller Eq. 39 value (490.5 vs
+// 525.3 1/s) makes both 7% higher. The design model's margins do not change (Kp Kv and Ka Kv
+// are the same), but the plant's small-signal gain is the incremental slope, so the real loop
+// has 7% more gain than the design assumed: on the 4 mm step the linear controller overshoots
+// ~13% instead of ~10% (the paper: 5%; tools/sim/report/report.md gives both designs).
 // Acceleration feedback closes an inner loop: y/u' = Kv / (s (s^2/wn^2 + 2 z' s/wn + 1)),
 //   z' = zn + Ka Kv wn / 2   =>   Ka = 2 (z' - zn) / (Kv wn)      (z' = 0.7 by default)
 // Proportional gain for phase margin PM: the open loop Kp y/u' has phase
@@ -60,6 +70,8 @@ struct LinearTuning {
   double phase_margin_rad = std::numbers::pi / 3.0;
   // Dual gain compensation of the lands' 2.5x area gradient beyond the breakpoint.
   bool dual_gain_compensation = true;
+  // Kv (header): false = Eq. 39, v(x_b) / x_b; true = the incremental slope over [x_t, x_b].
+  bool incremental_velocity_gain = false;
 
   // Describes the fields with their ranges (YAML loading and validation share it).
   void describe(config::FieldVisitor& visitor);
@@ -72,7 +84,7 @@ struct LinearDesign {
   double natural_frequency_rad_s = 0.0;      // wn = sqrt(g0), mid-stroke volumes
   double open_loop_damping = 0.0;            // zn = c / (2 wn), c = sigma / m
   double velocity_gain_1_s = 0.0;            // Kv = ydot_ss / u_ss [(m/s) per m of spool]
-  double extension_velocity_gain_1_s = 0.0;  // the two secants Kv averages
+  double extension_velocity_gain_1_s = 0.0;  // the two directions' gains Kv averages
   double retraction_velocity_gain_1_s = 0.0;
   double damping_ratio = 0.0;         // z' reached (the target unless zn exceeds it)
   double crossover_ratio = 0.0;       // q = wc / wn
