@@ -1,6 +1,7 @@
 // isa-sim: closed-loop runs of the simulated ISA as fast as the CPU allows, and the study.
 //   isa-sim run [--scenario FILE] [flags] [--csv FILE] [--json FILE] [--print-scenario]
-//   isa-sim study --out DIR [--json FILE] [--quick]
+//   isa-sim study --out DIR [--json FILE] [--quick] [--params FILE] [--no-plots]
+//   isa-sim report --summary FILE --out FILE
 #include <yaml-cpp/yaml.h>
 
 #include <CLI/CLI.hpp>
@@ -11,6 +12,7 @@
 #include <numbers>
 
 #include "isa/config/field_visitor.hpp"
+#include "isa/sim/plots.hpp"
 #include "isa/sim/runner.hpp"
 #include "isa/sim/scenario.hpp"
 #include "isa/sim/study.hpp"
@@ -94,7 +96,7 @@ int run_command(const RunFlags& f) {
   if (!f.json_path.empty()) {
     std::ofstream out(f.json_path);
     if (!out) throw std::runtime_error(f.json_path + ": cannot write the file");
-    out << isa::sim::summary_json(result.summary) << "\n";
+    out << isa::sim::summary_json(result.summary).dump(2) << "\n";
   }
   return 0;
 }
@@ -134,17 +136,39 @@ int main(int argc, char** argv) {
                 "print the resolved scenario as YAML and exit");
 
   isa::sim::StudyOptions study;
-  CLI::App* st = app.add_subcommand("study", "the whole simulation study: CSVs, PNGs, report.md");
+  bool plots = true;
+  std::string plot_script;
+  CLI::App* st = app.add_subcommand(
+      "study", "the whole simulation study: CSVs, summary.json, report.md, then the PNGs");
   st->add_option("--out", study.out_dir, "output folder")->required();
   st->add_option("--json", study.json_path, "also write the summary JSON here");
   st->add_flag("--quick", study.quick, "the reduced version CI runs");
   st->add_option("--params", study.plant_params_file, "plant parameter file");
-  st->add_flag("--no-plots{false}", study.plots, "skip the PNGs (plot_study.py)");
-  st->add_option("--plot-script", study.plot_script, "path of plot_study.py");
+  st->add_flag("--no-plots{false}", plots, "skip the PNGs (plot_study.py)");
+  st->add_option("--plot-script", plot_script, "path of plot_study.py");
+
+  std::string summary_path, report_path;
+  CLI::App* rep =
+      app.add_subcommand("report", "render report.md again from a study's summary.json");
+  rep->add_option("--summary", summary_path, "summary.json of a study")
+      ->required()
+      ->check(CLI::ExistingFile);
+  rep->add_option("--out", report_path, "report file to write")->required();
   CLI11_PARSE(app, argc, argv);
   try {
     if (*run) return run_command(flags);
-    return isa::sim::run_study(study);
+    if (*rep) return isa::sim::render_report_file(summary_path, report_path);
+    const int status = isa::sim::run_study(study);
+    if (status != 0 || !plots) return status;
+    // The PNGs, explicitly after the study: the data and the report do not depend on them.
+    const isa::sim::PlotOutcome outcome = isa::sim::plot_study(study.out_dir, plot_script);
+    if (!outcome.plotted) {
+      std::cerr << "isa-sim study: " << outcome.message << " (the CSVs, summary.json and "
+                << "report.md are complete; --no-plots skips this step)\n";
+      return 3;
+    }
+    std::cout << "  PNGs: " << outcome.message << "\n";
+    return 0;
   } catch (const isa::config::ConfigError& e) {
     std::cerr << "isa-sim: invalid configuration:\n" << e.what() << "\n";
     return 2;

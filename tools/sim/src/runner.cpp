@@ -386,41 +386,37 @@ std::string format_summary(const RunSummary& s) {
   return out.str();
 }
 
-std::string summary_json(const RunSummary& s, int indent) {
-  const std::string pad(static_cast<std::size_t>(indent) + 2, ' ');
-  std::ostringstream out;
-  out << "{\n";
-  out << pad << "\"controller\": \"" << to_string(s.controller) << "\",\n";
-  out << pad << "\"demand\": \"" << to_string(s.demand) << "\",\n";
-  out << pad << "\"duration_s\": " << number_or_null(s.duration_s) << ",\n";
-  out << pad << "\"wall_time_s\": " << number_or_null(s.wall_time_s) << ",\n";
-  out << pad << "\"rise_time_s\": " << (s.step ? number_or_null(s.step->rise_time_s) : "null")
-      << ",\n";
-  out << pad
-      << "\"settling_time_s\": " << (s.step ? number_or_null(s.step->settling_time_s) : "null")
-      << ",\n";
-  out << pad << "\"overshoot_pct\": " << (s.step ? number_or_null(s.step->overshoot_pct) : "null")
-      << ",\n";
-  out << pad << "\"final_peak_to_peak_m\": " << number_or_null(s.final_peak_to_peak_m) << ",\n";
-  out << pad << "\"unstable\": " << (s.unstable ? "true" : "false") << ",\n";
-  out << pad << "\"peak_velocity_m_s\": " << number_or_null(s.peak_velocity_m_s) << ",\n";
-  out << pad << "\"peak_acceleration_m_s2\": " << number_or_null(s.peak_acceleration_m_s2) << ",\n";
-  out << pad << "\"peak_force_N\": " << number_or_null(s.peak_force_N) << ",\n";
-  out << pad << "\"rms_tracking_error_m\": " << number_or_null(s.rms_tracking_error_m) << ",\n";
-  out << pad << "\"spool_saturated_fraction\": " << number_or_null(s.spool_saturated_fraction)
-      << ",\n";
-  out << pad << "\"bandwidth_hz\": " << number_or_null(s.bandwidth_hz) << ",\n";
-  out << pad << "\"phase_90_hz\": " << number_or_null(s.phase_90_hz) << ",\n";
-  out << pad << "\"phase_at_50hz_deg\": " << number_or_null(s.phase_at_50hz_deg) << ",\n";
-  out << pad << "\"frequency_response\": [";
-  for (std::size_t i = 0; i < s.frequency_response.size(); ++i) {
-    const auto& p = s.frequency_response[i];
-    out << (i ? ", " : "") << "{\"frequency_hz\": " << number_or_null(p.frequency_hz)
-        << ", \"gain_dB\": " << number_or_null(p.gain_dB())
-        << ", \"phase_deg\": " << number_or_null(p.phase_rad * 180.0 / std::numbers::pi) << "}";
+nlohmann::json summary_json(const RunSummary& s) {
+  using nlohmann::json;
+  const auto opt = [](const std::optional<double>& v) { return v ? json(*v) : json(nullptr); };
+  const auto step = [&](double StepMetrics::*field) {
+    return s.step ? json((*s.step).*field) : json(nullptr);
+  };
+  json response = json::array();
+  for (const FrequencyPoint& p : s.frequency_response) {
+    response.push_back({{"frequency_hz", p.frequency_hz},
+                        {"gain_dB", p.gain_dB()},
+                        {"phase_deg", p.phase_rad * 180.0 / std::numbers::pi}});
   }
-  out << "]\n" << std::string(static_cast<std::size_t>(indent), ' ') << "}";
-  return out.str();
+  // Non-finite numbers are written as null by nlohmann::json.
+  return {{"controller", to_string(s.controller)},
+          {"demand", to_string(s.demand)},
+          {"duration_s", s.duration_s},
+          {"wall_time_s", s.wall_time_s},
+          {"rise_time_s", step(&StepMetrics::rise_time_s)},
+          {"settling_time_s", step(&StepMetrics::settling_time_s)},
+          {"overshoot_pct", step(&StepMetrics::overshoot_pct)},
+          {"final_peak_to_peak_m", s.final_peak_to_peak_m},
+          {"unstable", s.unstable},
+          {"peak_velocity_m_s", s.peak_velocity_m_s},
+          {"peak_acceleration_m_s2", s.peak_acceleration_m_s2},
+          {"peak_force_N", s.peak_force_N},
+          {"rms_tracking_error_m", s.rms_tracking_error_m},
+          {"spool_saturated_fraction", s.spool_saturated_fraction},
+          {"bandwidth_hz", opt(s.bandwidth_hz)},
+          {"phase_90_hz", opt(s.phase_90_hz)},
+          {"phase_at_50hz_deg", opt(s.phase_at_50hz_deg)},
+          {"frequency_response", response}};
 }
 
 }  // namespace isa::sim

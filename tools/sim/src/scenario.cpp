@@ -149,6 +149,7 @@ void PlantOverrides::describe(FieldVisitor& v) {
   v.number("bulk_modulus_Pa", bulk_modulus_Pa, {0.0, 1e11});
   v.number("compliance_stiffness_N_m", compliance_stiffness_N_m, {0.0, 1e11});
   v.number("compliance_damping_N_s_m", compliance_damping_N_s_m, {0.0, 1e9});
+  v.number("valve_delay_s", valve_delay_s, {0.0, 5e-3});
 }
 
 void NominalOverrides::describe(FieldVisitor& v) {
@@ -326,6 +327,7 @@ plant::PlantParams plant_params(const Scenario& s) {
   if (s.plant.compliance_damping_N_s_m > 0.0) {
     p.load.compliance.damping_N_s_m = s.plant.compliance_damping_N_s_m;
   }
+  if (s.plant.valve_delay_s > 0.0) p.valve.delay_s = s.plant.valve_delay_s;
   if (s.sensors == SensorChoice::kIdeal) {
     p.sensors.ideal = true;
   } else {

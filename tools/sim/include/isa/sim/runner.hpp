@@ -4,6 +4,7 @@
 // frame. Produces a trace (one row per period) and a summary. Not real-time.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -78,8 +79,8 @@ struct RunResult {
 // drops the rows (sweeps that need only the summary).
 RunResult run_scenario(const Scenario& scenario, bool keep_trace = true);
 
-// Human-readable summary and the summary as a JSON object.
+// Human-readable summary and the summary as a JSON object (missing figures are null).
 std::string format_summary(const RunSummary& summary);
-std::string summary_json(const RunSummary& summary, int indent = 0);
+nlohmann::json summary_json(const RunSummary& summary);
 
 }  // namespace isa::sim

@@ -38,6 +38,7 @@ struct PlantOverrides {
   double bulk_modulus_Pa = 0.0;
   double compliance_stiffness_N_m = 0.0;  // > 0 enables the series compliance (Sec. 6)
   double compliance_damping_N_s_m = 0.0;  // > 0 replaces the file's compliance damping
+  double valve_delay_s = 0.0;             // > 0 replaces the file's valve delay (tau)
   void describe(config::FieldVisitor& v);
 };
 
