@@ -36,10 +36,11 @@ valve:
   # 45 Hz steps with ~1% overshoot (tests/control/sliding_mode_closed_loop_test.cpp). It is
   # not a measurement and not a correction for a sample delay: the command computed at t_k
   # acts from t_k + delay_s here exactly as in a model with the 0.3 ms of isa-parameters.md.
-  # With 0.3 ms the piecewise inversion's lambda limit falls to ~49.4 Hz (below the paper's
-  # range); what costs the margin is the piecewise inversion, not the delay alone: an exact
-  # inversion of the same b-hat model keeps the limit near 55 Hz at 0.3 ms. The study report
-  # (tools/sim/report/report.md) shows both delays with both inversions.
+  # With 0.3 ms the lambda limit falls to ~49.4 Hz, below the paper's range, with the
+  # piecewise inversion and with an exact inversion of the same b-hat model alike (~49.7 Hz):
+  # the limit is the delay's. What the piecewise inversion costs at 0.3 ms is the 45 Hz step:
+  # 58 ms settling and 3.9% overshoot against 34 ms and 1.0% with the exact inversion. The
+  # study report (tools/sim/report/report.md) shows both delays with both inversions.
   delay_s: 0.2e-3
   rate_limit_m_s: 0.15                  # [assumed] R_lim, half stroke in 4 ms
   # Lands (Eq. 2-3): d supply->chamber 1 and a chamber 2->return open with positive spool

@@ -63,18 +63,24 @@ const char* key(SensorChoice s) {
 }
 
 std::vector<Variant> variants(const Context& context) {
-  // The baseline (the file's delay, the paper's inversion) and the reference's 0.3 ms, unless
-  // the file already has it.
+  // Each inversion at the file's delay and at the reference's 0.3 ms (unless the file has it);
+  // the first is the baseline, the configuration of every other experiment.
   const double file_delay_s = context.nominal.valve.delay_s;
-  std::vector<Variant> v{
-      {"baseline",
-       "piecewise inversion, valve delay " + delay_name(file_delay_s) + " (the parameter file's)",
-       file_delay_s}};
+  std::vector<double> delays{file_delay_s};
   if (std::abs(file_delay_s - kReferenceValveDelay_s) > 1e-9) {
-    v.push_back({"piecewise/" + delay_name(kReferenceValveDelay_s),
-                 "piecewise inversion, valve delay " + delay_name(kReferenceValveDelay_s) +
-                     " (isa-parameters.md)",
-                 kReferenceValveDelay_s});
+    delays.push_back(kReferenceValveDelay_s);
+  }
+  std::vector<Variant> v;
+  for (control::GainInversionKind inversion :
+       {control::GainInversionKind::kPiecewise, control::GainInversionKind::kExact}) {
+    for (double delay_s : delays) {
+      const bool file = delay_s == file_delay_s;
+      const std::string kind = control::to_string(inversion);
+      v.push_back({v.empty() ? "baseline" : kind + "/" + delay_name(delay_s),
+                   kind + " inversion, valve delay " + delay_name(delay_s) +
+                       (file ? " (the parameter file's)" : " (isa-parameters.md)"),
+                   delay_s, inversion});
+    }
   }
   return v;
 }
@@ -219,6 +225,7 @@ Scenario scenario(const Context& context, const Setup& s, Form form) {
   sc.linear.incremental_velocity_gain = s.incremental_kv;
   const Variant& variant = variants(context).at(static_cast<std::size_t>(s.variant));
   sc.plant.valve_delay_s = variant.valve_delay_s;
+  sc.smc.inversion = variant.inversion;
   sc.start_position_m = 0.048;
   sc.duration_s = kStabilityRunDuration_s;
   sc.demand.kind = DemandKind::kStep;

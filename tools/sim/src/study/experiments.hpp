@@ -7,17 +7,20 @@
 #include <string>
 #include <vector>
 
+#include "isa/control/smc_tuning.hpp"
 #include "isa/plant/parameters.hpp"
 #include "isa/sim/scenario.hpp"
 
 namespace isa::sim::study {
 
 // A controller/plant variant beside the baseline (the paper's piecewise inversion, the
-// parameter file's valve delay): the study's "beyond the paper" comparison.
+// parameter file's valve delay): the study's "beyond the paper" comparison, the inversions
+// (gain_inversion.hpp) at the file's delay and at the reference's 0.3 ms.
 struct Variant {
   std::string name;            // "baseline" for the first
   std::string description;     // for the report
   double valve_delay_s = 0.0;  // the plant's valve delay
+  control::GainInversionKind inversion = control::GainInversionKind::kPiecewise;
 };
 
 struct Setup {
@@ -26,7 +29,7 @@ struct Setup {
   bool rig = false;                // the Sec. 6 series compliance
   bool mass_adaptation = true;     // the estimator as shipped (the rig: always off)
   double rig_damping_N_s_m = 0.0;  // 0: the parameter file's compliance damping
-  int variant = 0;                   // index into variants(); 0: the baseline
+  int variant = 0;                 // index into variants(); 0: the baseline
   bool incremental_kv = false;     // the linear design's Kv option (linear_controller.hpp)
   bool operator==(const Setup&) const = default;
 };

@@ -491,6 +491,9 @@ class Report {
         std::string threshold;
         if (op == "is") {
           threshold = c.at("threshold").get<bool>() ? "yes" : "no";
+        } else if (op == "between") {
+          threshold =
+              "[" + sig(c.at("threshold").at(0), 3) + ", " + sig(c.at("threshold").at(1), 3) + "]";
         } else if (op == "within") {
           threshold = fixed(c.at("tolerance").get<double>() * 100.0, 0) + " % of " +
                       sig(c.at("threshold"), 3);
@@ -498,8 +501,10 @@ class Report {
           threshold = sig(c.at("threshold"), 3);
         }
         conditions += c.at("quantity").get<std::string>() + " " + value + " " +
-                      (op == "is" ? "=" : op) + " " + threshold + " " +
-                      (c.at("holds").get<bool>() ? "(holds)" : "(fails)");
+                      (op == "is"        ? "="
+                       : op == "between" ? "in"
+                                         : op) +
+                      " " + threshold + " " + (c.at("holds").get<bool>() ? "(holds)" : "(fails)");
       }
       const std::string note = v.at("note").get<std::string>();
       r_ << "| " << v.at("claim").get<std::string>() << " | " << v.at("source").get<std::string>()

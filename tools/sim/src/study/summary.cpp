@@ -168,9 +168,9 @@ json summarize(const Context& context, const Provenance& provenance, const Resul
   json paper_table = json::object();
   for (const PaperValue& v : paper_values()) {
     paper_table[std::string(v.id)] = {{"value", v.value},
-                                {"unit", std::string(v.unit)},
-                                {"source", std::string(v.source)},
-                                {"what", std::string(v.what)}};
+                                      {"unit", std::string(v.unit)},
+                                      {"source", std::string(v.source)},
+                                      {"what", std::string(v.what)}};
   }
   j["paper"] = paper_table;
 

@@ -72,7 +72,7 @@ class Verdict {
            {"conditions", json::array()}} {}
 
   // value op threshold; a missing value (none found) holds iff `none_passes`.
-  Verdict& compare(const std::string& quantity, std::optional<double> value, const char* op,
+  Verdict& compare(const std::string& quantity, const std::optional<double>& value, const char* op,
                    double threshold, bool none_passes = false, const std::string& none = "") {
     bool holds = none_passes;
     if (value) {
@@ -89,6 +89,18 @@ class Verdict {
          {"none_passes", none_passes},
          {"none_means", none},
          {"holds", holds}});
+    return *this;
+  }
+  // low <= value <= high (a missing value fails).
+  Verdict& between(const std::string& quantity, const std::optional<double>& value, double low,
+                   double high) {
+    add({{"quantity", quantity},
+         {"value", value ? json(*value) : json(nullptr)},
+         {"op", "between"},
+         {"threshold", {low, high}},
+         {"none_passes", false},
+         {"none_means", ""},
+         {"holds", value && low <= *value && *value <= high}});
     return *this;
   }
   // |value - target| <= tolerance |target|.
@@ -204,12 +216,13 @@ json verdicts(const json& summary) {
                       f.source("lambda_limit_low_hz"),
                       fixed(f.paper("lambda_limit_low_hz"), 0, "") + "-" +
                           fixed(f.paper("lambda_limit_high_hz"), 0, "") + " Hz")
-                  .compare("last stable lambda [Hz]", lam_ok, ">=", f.paper("lambda_limit_low_hz"))
-                  .compare("first unstable lambda [Hz]", lam, "<=", f.paper("lambda_limit_high_hz"))
+                  .between("lambda limit (first unstable, to the bisection tolerance) [Hz]", lam,
+                           f.paper("lambda_limit_low_hz"), f.paper("lambda_limit_high_hz"))
                   .ours("stable at " + fixed(lam_ok, 2, "n/a") + ", unstable at " +
                         fixed(lam, 2, "none below 100") + " Hz")
-                  .note("the valve delay was chosen so that the paper's piecewise inversion "
-                        "reproduces this (isa-plant.yaml): a consistency check, not a prediction")
+                  .note("the shipped valve delay, 0.2 ms, was chosen so that the paper's "
+                        "piecewise inversion reproduces this (isa-plant.yaml): with it, a "
+                        "consistency check, not a prediction")
                   .done());
   {
     std::optional<double> lo, hi, at500;
@@ -225,8 +238,8 @@ json verdicts(const json& summary) {
       hi = hi ? std::max(*hi, *s) : *s;
       if (std::abs(r.at("parameter").get<double>() - f.paper("eta_chosen_m_s3")) < 1e-9) at500 = s;
     }
-    const std::optional<double> spread =
-        all && lo && hi && at500 ? std::optional((*hi - *lo) / *at500) : std::nullopt;
+    std::optional<double> spread;
+    if (all && lo && hi && at500) spread = (*hi - *lo) / *at500;
     const auto raw500 =
         f.run_value("fig6_eta", "raw/table4", f.paper("eta_chosen_m_s3"), "settling_time_s");
     v.push_back(

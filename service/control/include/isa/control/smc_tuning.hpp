@@ -32,7 +32,7 @@ struct SmcTuning {
   // the two inverses with the same slew as the numbers (sliding_mode_controller.hpp).
   GainInversionKind inversion = GainInversionKind::kPiecewise;
 
-  // Above this the valve (200 Hz, 0.3 ms delay) makes the loop unstable long before; the
+  // Above this the valve (200 Hz, its 0.2 ms delay) makes the loop unstable long before; the
   // range still lets a user find the limit (paper: 50-55 Hz).
   static constexpr double kMaxLambda_rad_s = 2.0 * std::numbers::pi * 150.0;
 
