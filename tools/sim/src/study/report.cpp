@@ -4,6 +4,7 @@
 // reason.
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <numbers>
 #include <optional>
 #include <sstream>
@@ -45,12 +46,6 @@ std::string ms(const json& seconds, int decimals = 1) {
   const auto s = num(seconds);
   return fixed(s ? std::optional(*s * 1e3) : std::nullopt, decimals);
 }
-std::string kg(const json& v, const std::string& none) {
-  const auto x = num(v);
-  if (!x) return none;
-  return fixed(x, 0) + " kg (" + fixed(*x / 77.0, 2) + "x)";
-}
-
 class Report {
  public:
   explicit Report(const json& s) : s_(s) {}
@@ -72,6 +67,12 @@ class Report {
 
  private:
   double paper(const char* id) const { return s_.at("paper").at(id).at("value").get<double>(); }
+  // A mass and its ratio to the paper's nominal mass.
+  std::string kg(const json& v, const std::string& none) const {
+    const auto x = num(v);
+    if (!x) return none;
+    return fixed(x, 0) + " kg (" + fixed(*x / paper("nominal_mass_kg"), 2) + "x)";
+  }
   std::string p(const char* id, int decimals = 0) const { return fixed(paper(id), decimals); }
   std::string src(const char* id) const {
     return s_.at("paper").at(id).at("source").get<std::string>();
@@ -116,7 +117,7 @@ class Report {
   }
   // "ideal / Table 4" of one headline field.
   std::string both(const char* plant, const char* controller,
-                   std::string (*f)(const json& h)) const {
+                   const std::function<std::string(const json&)>& f) const {
     const std::string ideal = std::string(plant) + "_ideal";
     return f(s_.at(ideal).at(controller)) + " / " + f(s_.at(plant).at(controller));
   }
@@ -171,7 +172,7 @@ class Report {
           "after settling, -3 dB and -90 deg crossings interpolated.\n\n"
        << "| metric | paper linear | ours linear | paper SMC | ours SMC |\n|---|---|---|---|---|\n";
     const auto row = [&](const std::string& name, const std::string& pl, const std::string& ps,
-                         std::string (*f)(const json&)) {
+                         const std::function<std::string(const json&)>& f) {
       r_ << "| " << name << " | " << pl << " | " << both("nominal", "linear", f) << " | " << ps
          << " | " << both("nominal", "smc", f) << " |\n";
     };
@@ -198,7 +199,7 @@ class Report {
        << ". Force-limited bandwidth (the physical ceiling, both controllers): a 1 mm sine on "
        << p("nominal_mass_kg") << " kg needs the " << p("max_extension_force_N")
        << " N extension force at m (2 pi f)^2 A = F_max, **f = " << fixed(f.at("full_amplitude"), 1)
-       << " Hz** at full amplitude; at the -3 dB amplitude (0.707 mm) **"
+       << " Hz** at full amplitude; at the -3 dB amplitude (1 mm / sqrt 2) **"
        << fixed(f.at("minus_3dB_amplitude"), 1)
        << " Hz** (the frequency where a response 3 dB down still needs the full force).\n\n"
        << "![Fig. 8](fig8_steps.png)\n![raw steps](fig8_raw_steps.png)\n![Fig. "
@@ -379,7 +380,7 @@ class Report {
        << "| metric | paper linear (Table 5) | ours linear | paper SMC | ours SMC "
           "|\n|---|---|---|---|---|\n";
     const auto row = [&](const std::string& name, const std::string& pl, const std::string& ps,
-                         std::string (*f)(const json&)) {
+                         const std::function<std::string(const json&)>& f) {
       r_ << "| " << name << " | " << pl << " | " << both("rig", "linear", f) << " | " << ps << " | "
          << both("rig", "smc", f) << " |\n";
     };
@@ -399,7 +400,7 @@ class Report {
         [](const json& h) { return fixed(h.at("phase_90_hz"), 1, "> 120"); });
     row("high-mass limit", "< " + p("rig_heavy_mass_kg") + " kg",
         "none to " + p("rig_heavy_mass_kg") + " kg",
-        [](const json& h) { return kg(h.at("mass_limit_high_kg"), "none in range"); });
+        [&](const json& h) { return kg(h.at("mass_limit_high_kg"), "none in range"); });
     const double heavy = paper("rig_heavy_mass_kg");
     r_ << "\nAt " << p("rig_heavy_mass_kg") << " kg: paper linear unstable, SMC overshoot ~"
        << p("rig_smc_overshoot_heavy_pct") << " %; ours (Table 4) linear "
@@ -546,8 +547,9 @@ class Report {
           "valve in its design, or a different y'' source.\n"
        << "- **SMC rise time** (" << ms(s4.at("rise_time_s")) << " vs " << p("smc_rise_ms")
        << " ms): the paper does not say how its step was shaped; ours passes four poles at "
-          "100 Hz (7.9 ms 10-90 % by itself) and the SMC follows it with its lambda error "
-          "dynamics.\n"
+          "100 Hz ("
+       << ms(s_.at("settings").at("shaping_rise_s"))
+       << " ms 10-90 % by itself) and the SMC follows it with its lambda error dynamics.\n"
        << "- **Mass limits depend on where y'' comes from.** With y'' = load-cell force / 77 kg "
           "(paper-like), the acceleration the controller feeds back is m/77 times the true one, "
           "the same factor by which the true control gain (beta/m) falls short of the nominal "

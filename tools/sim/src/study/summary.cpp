@@ -3,6 +3,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "isa/control/linear_demand_filter.hpp"
 #include "isa/control/nominal_model.hpp"
 #include "isa/control/trajectory_generator.hpp"
 #include "isa/sim/metrics.hpp"
@@ -150,6 +151,18 @@ json variants_json(const Context& context, const Lookup& l) {
   return v;
 }
 
+// 10-90 % rise of the shaping filter itself (four equal poles at `pole_hz`), by sampling.
+double four_pole_rise_s(double pole_hz) {
+  constexpr double kDt = 1e-6;
+  double t10 = NAN, t90 = NAN;
+  for (double t = 0.0; std::isnan(t90) && t < 1.0; t += kDt) {
+    const double y = control::four_pole_step_response(t, 0.0, 1.0, pole_hz).position_m;
+    if (std::isnan(t10) && y >= 0.1) t10 = t;
+    if (y >= 0.9) t90 = t;
+  }
+  return t90 - t10;
+}
+
 }  // namespace
 
 json summarize(const Context& context, const Provenance& provenance, const Results& results) {
@@ -176,20 +189,22 @@ json summarize(const Context& context, const Provenance& provenance, const Resul
 
   const control::SmcTuning smc;
   const Scenario sweep = scenario(context, {}, Form::kSweep);
-  j["settings"] = {{"smc",
-                    {{"lambda_hz", smc.lambda_rad_s / (2 * kPi)},
-                     {"eta_m_s3", smc.eta_m_s3},
-                     {"gain_bound", smc.gain_bound},
-                     {"g_factor", smc.g_factor}}},
-                   {"sweep_points", sweep.demand.sweep_points},
-                   {"mass_tolerance_kg", search_tolerance(context, Limit::kMassLow)},
-                   {"lambda_tolerance_hz", search_tolerance(context, Limit::kLambda)},
-                   {"valve_delay_s", p.valve.delay_s},
-                   {"valve_natural_frequency_hz", p.valve.natural_frequency_rad_s / (2 * kPi)},
-                   {"rig_damping_file_N_s_m", p.load.compliance.damping_N_s_m},
-                   {"rig_damping_sensitivity_N_s_m", kRigDampingSensitivity_N_s_m},
-                   {"rig_piston_mass_kg", p.load.compliance.piston_mass_kg},
-                   {"reference_valve_delay_s", kReferenceValveDelay_s}};
+  j["settings"] = {
+      {"smc",
+       {{"lambda_hz", smc.lambda_rad_s / (2 * kPi)},
+        {"eta_m_s3", smc.eta_m_s3},
+        {"gain_bound", smc.gain_bound},
+        {"g_factor", smc.g_factor}}},
+      {"sweep_points", sweep.demand.sweep_points},
+      {"shaping_rise_s", four_pole_rise_s(scenario(context, {}, Form::kStep).demand.pole_hz)},
+      {"mass_tolerance_kg", search_tolerance(context, Limit::kMassLow)},
+      {"lambda_tolerance_hz", search_tolerance(context, Limit::kLambda)},
+      {"valve_delay_s", p.valve.delay_s},
+      {"valve_natural_frequency_hz", p.valve.natural_frequency_rad_s / (2 * kPi)},
+      {"rig_damping_file_N_s_m", p.load.compliance.damping_N_s_m},
+      {"rig_damping_sensitivity_N_s_m", kRigDampingSensitivity_N_s_m},
+      {"rig_piston_mass_kg", p.load.compliance.piston_mass_kg},
+      {"reference_valve_delay_s", kReferenceValveDelay_s}};
 
   control::LinearTuning incremental;
   incremental.incremental_velocity_gain = true;
