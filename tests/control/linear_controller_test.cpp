@@ -214,7 +214,7 @@ TEST(LinearControllerDesign, VelocityGainMatchesThePlant) {
   // Kv against the nonlinear plant: hold the spool (no load, mid-stroke) and measure the mean
   // steady velocity. Eq. 39 (the default): v(x_b) / x_b at the dual-gain breakpoint; the
   // incremental option: the secant of two openings inside the linear region. Friction
-  // (viscous 300 N s/m, Coulomb 40 N) and leakage are in the plant, not in Kv: they cost < 3%.
+  // (viscous 300 N s/m, Coulomb 40 N) and leakage are in the plant, not in Kv (see the tolerances).
   plant::PlantParams p = plant::default_plant_params();
   p.sensors.ideal = true;
   const NominalModel model(p);
