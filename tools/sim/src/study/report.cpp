@@ -285,9 +285,9 @@ class Report {
 
   void variants() {
     r_ << "## Beyond the paper: the valve delay and the gain inversion\n\n"
-       << "The valve delay is an assumed value (isa-plant.yaml), chosen so that the paper's "
-          "piecewise inversion of b-hat (Eq. 36) reproduces the paper's lambda limit; the "
-          "reference parameters (isa-parameters.md) give "
+       << "The shipped valve delay is an assumed value (isa-plant.yaml), chosen so that "
+          "the paper's piecewise inversion of b-hat (Eq. 36) reproduces the paper's lambda "
+          "limit; the reference parameters (isa-parameters.md) give "
        << fixed(s_.at("settings").at("reference_valve_delay_s").get<double>() * 1e3, 1)
        << " ms. SMC, Table 4 sensors, 77 kg; mass limits with the shipped estimator and "
           "paper-like (no mass estimate).\n\n"
@@ -522,17 +522,19 @@ class Report {
     const json& f = s_.at("force_limited_bandwidth_hz");
     const json& ld = s_.at("linear_design");
     const auto bw_s = num(s4.at("bandwidth_hz")), bw_l = num(l4.at("bandwidth_hz"));
-    const auto diff = [](const std::optional<double>& a, double b) {
-      return a ? std::optional(*a - b) : std::nullopt;
+    // "N Hz more" / "N Hz less" than the paper's.
+    const auto diff = [](const std::optional<double>& a, double b) -> std::string {
+      if (!a) return "n/a";
+      return fixed(std::abs(*a - b), 0) + (*a >= b ? " Hz more" : " Hz less");
     };
     const json* smc_beta_hi = run("fig12_bulk", "smc/table4", paper("bulk_high_factor"));
     r_ << "\n### Differences, by how much, and the most likely reason\n\n"
        << "- **Bandwidths** (SMC " << fixed(bw_s, 1) << " vs " << p("smc_bandwidth_hz") << " Hz, "
-       << fixed(diff(bw_s, paper("smc_bandwidth_hz")), 0) << " Hz more; linear " << fixed(bw_l, 1)
-       << " vs " << p("linear_bandwidth_hz") << " Hz, "
-       << fixed(diff(bw_l, paper("linear_bandwidth_hz")), 0)
-       << " Hz more). Most likely the assumed servovalve (its natural frequency, damping and "
-          "delay are assumed) is faster than the paper's identified one. The SMC's figure "
+       << diff(bw_s, paper("smc_bandwidth_hz")) << "; linear " << fixed(bw_l, 1) << " vs "
+       << p("linear_bandwidth_hz") << " Hz, " << diff(bw_l, paper("linear_bandwidth_hz"))
+       << "). Where ours are higher, most likely the assumed servovalve (its natural frequency, "
+          "damping and delay are assumed) is faster than the paper's identified one. The SMC's "
+          "figure "
           "compares with the force limit ("
        << fixed(f.at("minus_3dB_amplitude"), 0) << " Hz at the -3 dB amplitude).\n"
        << "- **Linear overshoot** (" << fixed(l4.at("overshoot_pct"), 1) << " vs "
