@@ -80,6 +80,12 @@ dds_return_t WaitSet::wait(dds_duration_t timeout_ns) {
   return dds_waitset_wait(handle(), triggered_.data(), triggered_.size(), timeout_ns);
 }
 
+Qos reader_qos(const QosProfile& profile, LocalSamples local) {
+  Qos qos = make_qos(profile);
+  if (local == LocalSamples::kIgnore) dds_qset_ignorelocal(qos.get(), DDS_IGNORELOCAL_PARTICIPANT);
+  return qos;
+}
+
 bool wait_for_publication_matched(dds_entity_t writer, std::int32_t count,
                                   dds_duration_t timeout_ns) {
   return wait_for_match(writer, check(dds_get_participant(writer), "dds_get_participant"),

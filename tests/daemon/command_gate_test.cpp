@@ -52,5 +52,26 @@ TEST(CommandGate, RequestIdsMustIncreasePerTopicAndStartAfreshForANewOwner) {
   EXPECT_TRUE(gate.admit(kBob, RequestTopic::kState, 1).accepted());
 }
 
+// An id conflict suspends every right: claims and requests (even the owner's) are refused
+// naming the other service; release still works; the owner is kept; it all resumes after.
+TEST(CommandGate, AnIdConflictRefusesClaimsAndRequestsUntilItEnds) {
+  CommandGate gate;
+  ASSERT_TRUE(gate.claim(kAlice, "alice", kAliceInstance).accepted());
+  gate.set_conflict("isa-service pid 42 on host h", 7);
+  EXPECT_EQ(gate.conflict(), "isa-service pid 42 on host h");
+  const Verdict request = gate.admit(kAlice, RequestTopic::kMotion, 1);
+  EXPECT_EQ(request.code, isa_v2_RESULT_REJECTED_CONFLICT);
+  EXPECT_NE(request.reason.find("actuator id 7"), std::string::npos) << request.reason;
+  EXPECT_NE(request.reason.find("pid 42 on host h"), std::string::npos) << request.reason;
+  EXPECT_EQ(gate.claim(kBob, "bob", kBobInstance).code, isa_v2_RESULT_REJECTED_CONFLICT);
+  EXPECT_EQ(gate.owner(), kAlice);
+  gate.set_conflict(std::nullopt, 7);
+  EXPECT_TRUE(gate.conflict().empty());
+  EXPECT_TRUE(gate.admit(kAlice, RequestTopic::kMotion, 1).accepted());
+  gate.set_conflict("other", 7);
+  EXPECT_TRUE(gate.release(kAlice).accepted());
+  EXPECT_EQ(gate.owner(), 0u);
+}
+
 }  // namespace
 }  // namespace isa::daemon

@@ -7,7 +7,10 @@ add_executable(isa_service_process_tests
   bad_input_test.cpp
   motion_test.cpp
   two_actuators_test.cpp
-  v1_interface_test.cpp)
+  v1_interface_test.cpp
+  id_conflict_test.cpp
+  all_stop_test.cpp
+  wake_up_test.cpp)
 target_link_libraries(isa_service_process_tests PRIVATE isa_idl_test_support GTest::gtest_main)
 target_compile_definitions(isa_service_process_tests PRIVATE
   ISA_SERVICE_EXE="$<TARGET_FILE:isa-service>"

@@ -1,6 +1,8 @@
 // The real isa-service on a private loopback domain: --check-config's exit codes; claim ->
 // enable -> activate -> a setpoint 2 mm away reached in telemetry -> HOLD through STOPPING;
 // SIGTERM while moving: decelerate, DISABLED, exit 0.
+#include <signal.h>
+#include <string.h>
 #include <sys/wait.h>
 
 #include <cmath>
@@ -100,12 +102,15 @@ TEST_F(ServiceProcess, ClaimEnableActivateTrackSetpointAndStop) {
   EXPECT_EQ(WEXITSTATUS(*status), 0);
 }
 
-// SIGTERM while ACTIVE and moving: the service decelerates (STOPPING -> HOLD), disables and
-// exits 0; the last Status says DISABLED.
-TEST_F(ServiceProcess, SigtermWhileMovingDeceleratesDisablesAndExitsZero) {
+// A stop signal while ACTIVE and moving (SIGTERM, SIGINT, and SIGHUP: a terminal's hang-up
+// had killed the service at once, issue 10 item 20): the service decelerates
+// (STOPPING -> HOLD), disables and exits 0; the last Status says DISABLED.
+class StopSignal : public ServiceProcess, public ::testing::WithParamInterface<int> {};
+
+TEST_P(StopSignal, WhileMovingDeceleratesDisablesPublishesAndExitsZero) {
   edit_config("setpoint_timeout_s: 0.05", "setpoint_timeout_s: 2.0");
   start_service();
-  TestClient client(domain_, kClientId, "sigterm-test");
+  TestClient client(domain_, kClientId, "signal-test");
   ASSERT_TRUE(client.connect(20s));
   ASSERT_TRUE(client.claim_and_activate());
   const std::optional<isa_v2_Telemetry> t = client.next_telemetry(10s);
@@ -118,8 +123,9 @@ TEST_F(ServiceProcess, SigtermWhileMovingDeceleratesDisablesAndExitsZero) {
   }
   ASSERT_TRUE(moving) << "the demand never picked up speed";
 
-  const std::optional<int> status = stop_service();
-  ASSERT_TRUE(status.has_value()) << "isa-service did not exit after SIGTERM";
+  const std::optional<int> status = stop_service(GetParam());
+  ASSERT_TRUE(status.has_value()) << "isa-service did not exit after " << strsignal(GetParam());
+  EXPECT_FALSE(WIFSIGNALED(*status)) << "killed by " << strsignal(WTERMSIG(*status));
   EXPECT_TRUE(WIFEXITED(*status));
   EXPECT_EQ(WEXITSTATUS(*status), 0);
   // Status keeps the last sample per actuator: DISABLED, entered from HOLD (not ACTIVE).
@@ -128,6 +134,11 @@ TEST_F(ServiceProcess, SigtermWhileMovingDeceleratesDisablesAndExitsZero) {
   ASSERT_TRUE(last) << "no DISABLED Status before exit";
   EXPECT_EQ(last->previous_state, isa_v2_STATE_HOLD);
 }
+
+INSTANTIATE_TEST_SUITE_P(ServiceProcess, StopSignal, ::testing::Values(SIGTERM, SIGINT, SIGHUP),
+                         [](const ::testing::TestParamInfo<int>& info) {
+                           return std::string(sigabbrev_np(info.param));
+                         });
 
 }  // namespace
 }  // namespace isa::test

@@ -1,7 +1,9 @@
 #include "service_fixture.hpp"
 
+#include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -11,6 +13,7 @@
 #include <cstring>
 #include <fstream>
 #include <functional>
+#include <random>
 #include <regex>
 #include <sstream>
 #include <thread>
@@ -22,6 +25,42 @@ extern char** environ;
 namespace isa::test {
 
 using idl::Participant;
+
+namespace {
+
+std::uint32_t random_actuator_id() {
+  std::random_device random;
+  return 1000 + random() % 1'000'000;
+}
+
+// The first free domain of 201..230, held (flock) until this process exits: concurrently
+// running tests never share one. Starts at a place given by the test's name so that a lone
+// run of one test reuses its domain. Fails the test if all 30 are taken.
+dds_domainid_t hold_private_domain(const std::string& test_name) {
+  constexpr int kFirst = 201, kCount = 30;
+  static int held_fd = -1;
+  static dds_domainid_t held = 0;
+  if (held_fd >= 0) return held;  // one domain per process; its tests run one after another
+  const auto start = static_cast<int>(std::hash<std::string>{}(test_name) % kCount);
+  for (int i = 0; i < kCount; ++i) {
+    const int domain = kFirst + (start + i) % kCount;
+    const std::string lock = "/tmp/isa-service-test-domain-" + std::to_string(domain) + ".lock";
+    const int fd = open(lock.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0666);
+    if (fd < 0) continue;
+    if (flock(fd, LOCK_EX | LOCK_NB) == 0) {
+      held_fd = fd;  // kept open: the lock lasts as long as the process
+      held = domain;
+      return held;
+    }
+    close(fd);
+  }
+  ADD_FAILURE() << "every test domain 201..230 is held by another test process";
+  return kFirst;
+}
+
+}  // namespace
+
+const std::uint32_t kActuatorId = random_actuator_id();
 
 std::string read_text_file(const std::string& path) {
   std::ifstream in(path);
@@ -101,11 +140,26 @@ std::optional<isa_v2_StateCommandResult> TestClient::command(
   if (command_writer_.write(cmd) < 0) return std::nullopt;
   std::optional<isa_v2_StateCommandResult> result;
   wait_for(result_reader_, participant_, timeout, [&](const isa_v2_StateCommandResult& r) {
-    if (r.client_id != client_id_ || r.request_id != cmd.request_id) return false;
+    if (r.actuator_id != actuator || r.client_id != client_id_ || r.request_id != cmd.request_id)
+      return false;
     result = r;
     return true;
   });
   return result;
+}
+
+std::vector<isa_v2_StateCommandResult> TestClient::command_results(
+    isa_v2_StateCommandKind kind, std::size_t count, std::chrono::milliseconds timeout) {
+  const isa_v2_StateCommand cmd{actuator_, client_id_, next_request_id(), kind};
+  std::vector<isa_v2_StateCommandResult> results;
+  if (command_writer_.write(cmd) < 0) return results;
+  wait_for(result_reader_, participant_, timeout, [&](const isa_v2_StateCommandResult& r) {
+    if (r.actuator_id != actuator_ || r.client_id != client_id_ || r.request_id != cmd.request_id)
+      return false;
+    results.push_back(r);
+    return results.size() >= count;
+  });
+  return results;
 }
 
 std::optional<isa_v2_TuningResult> TestClient::tune(isa_v2_TuningRequest request,
@@ -115,7 +169,9 @@ std::optional<isa_v2_TuningResult> TestClient::tune(isa_v2_TuningRequest request
   if (tuning_writer_.write(request) < 0) return std::nullopt;
   std::optional<isa_v2_TuningResult> result;
   wait_for(tuning_result_reader_, participant_, timeout, [&](const isa_v2_TuningResult& r) {
-    if (r.client_id != client_id_ || r.request_id != request.request_id) return false;
+    if (r.actuator_id != request.actuator_id || r.client_id != client_id_ ||
+        r.request_id != request.request_id)
+      return false;
     result = r;
     return true;
   });
@@ -183,6 +239,28 @@ void TestClient::send_setpoint(double position_m, std::optional<std::uint32_t> a
   setpoint_writer_.write(sp);
 }
 
+std::uint64_t TestClient::send_all_stop(std::uint32_t actuator) {
+  isa_v2_AllStop stop{};
+  stop.actuator_id = actuator;
+  stop.client_id = client_id_;
+  stop.request_id = next_request_id();
+  std::snprintf(stop.client_name, sizeof stop.client_name, "%s", name_.c_str());
+  EXPECT_GE(all_stop_writer_.write(stop), 0);
+  return stop.request_id;
+}
+
+std::vector<isa_v2_AllStopResult> TestClient::all_stop_results(std::uint64_t request_id,
+                                                               std::size_t count,
+                                                               std::chrono::milliseconds timeout) {
+  std::vector<isa_v2_AllStopResult> results;
+  wait_for(all_stop_result_reader_, participant_, timeout, [&](const isa_v2_AllStopResult& r) {
+    if (r.client_id != client_id_ || r.request_id != request_id) return false;
+    results.push_back(r);
+    return results.size() >= count;
+  });
+  return results;
+}
+
 std::optional<isa_v2_Status> TestClient::wait_status(
     std::chrono::milliseconds timeout, const std::function<bool(const isa_v2_Status&)>& pred) {
   std::optional<isa_v2_Status> found;
@@ -217,10 +295,11 @@ void ServiceProcess::SetUp() {
   xml_path_ = base + ".xml";
   config_path_ = base + ".yaml";
   idl::test::write_loopback_config(xml_path_);
-  // One domain per test, from its name (domains 201..230; the in-process DDS tests use
-  // 1..200, the client and recorder tests 131..190), so tests run in parallel never meet.
+  // A domain of this process's own (201..230; the in-process DDS tests use 1..200, the client
+  // and recorder tests 131..190) and an actuator id of its own: see service_fixture.hpp.
   const std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
-  domain_ = static_cast<dds_domainid_t>(201 + std::hash<std::string>{}(name) % 30);
+  domain_ = hold_private_domain(name);
+  std::printf("domain %d, actuator id %u\n", domain_, kActuatorId);
   std::string yaml =
       read_text_file(std::string(ISA_SOURCE_DIR) + "/service/config/isa-service.yaml");
   ASSERT_FALSE(yaml.empty());
@@ -231,6 +310,10 @@ void ServiceProcess::SetUp() {
   yaml = std::regex_replace(
       yaml, std::regex("plant_parameters: default"),
       "plant_parameters: " + std::string(ISA_SOURCE_DIR) + "/plant/config/isa-plant.yaml");
+  const std::string with_id = std::regex_replace(yaml, std::regex("- id: 1 "),
+                                                 "- id: " + std::to_string(kActuatorId) + " ");
+  ASSERT_NE(with_id, yaml) << "the sample configuration's \"- id: 1 \" line has changed";
+  yaml = with_id;
   std::ofstream out(config_path_);
   out << yaml;
   ASSERT_TRUE(out.good());
@@ -238,12 +321,15 @@ void ServiceProcess::SetUp() {
 }
 
 void ServiceProcess::TearDown() {
-  if (pid_ > 0) {
-    kill(pid_, SIGKILL);
+  other_pids_.push_back(pid_);
+  for (pid_t pid : other_pids_) {
+    if (pid <= 0) continue;
+    kill(pid, SIGKILL);
     int status = 0;
-    waitpid(pid_, &status, 0);
-    pid_ = -1;
+    waitpid(pid, &status, 0);
   }
+  other_pids_.clear();
+  pid_ = -1;
   std::remove(xml_path_.c_str());
   std::remove(config_path_.c_str());
 }
@@ -260,18 +346,33 @@ void ServiceProcess::add_actuator(std::uint32_t id, const std::string& name) {
   const auto list = yaml.find("actuators:\n");
   ASSERT_NE(list, std::string::npos);
   std::string entry = yaml.substr(list + std::string("actuators:\n").size());
-  entry = std::regex_replace(entry, std::regex("- id: 1 "), "- id: " + std::to_string(id) + " ");
+  entry = std::regex_replace(entry, std::regex("- id: " + std::to_string(kActuatorId) + " "),
+                             "- id: " + std::to_string(id) + " ");
   entry = std::regex_replace(entry, std::regex("name: rig "), "name: " + name + " ");
   std::ofstream(config_path_) << yaml << entry;
 }
 
-void ServiceProcess::start_service() {
-  pid_ = spawn({ISA_SERVICE_EXE, "--config", config_path_});
+std::vector<std::string> ServiceProcess::service_command(
+    const std::vector<std::string>& extra_args) const {
+  std::vector<std::string> args{ISA_SERVICE_EXE, "--config", config_path_};
+  args.insert(args.end(), extra_args.begin(), extra_args.end());
+  return args;
+}
+
+void ServiceProcess::start_service(const std::vector<std::string>& extra_args) {
+  pid_ = spawn(service_command(extra_args));
   ASSERT_GT(pid_, 0);
 }
 
-std::optional<int> ServiceProcess::stop_service() {
-  if (kill(pid_, SIGTERM) != 0) return std::nullopt;
+pid_t ServiceProcess::start_other_service() {
+  const pid_t pid = spawn(service_command({}));
+  EXPECT_GT(pid, 0);
+  other_pids_.push_back(pid);
+  return pid;
+}
+
+std::optional<int> ServiceProcess::stop_service(int signal) {
+  if (kill(pid_, signal) != 0) return std::nullopt;
   const std::optional<int> status = wait_exit(pid_, 20s);
   if (status) pid_ = -1;
   return status;

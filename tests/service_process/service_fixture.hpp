@@ -1,10 +1,17 @@
 // Test support for the real isa-service process: a generated configuration on a private
-// loopback domain (one per test, from the test's name), the process spawned and always
-// stopped, and a client on the same domain that speaks the interface through the one QoS
-// table (claim, state commands, tuning, setpoints), waiting on waitsets rather than sleeping.
+// loopback domain, the process spawned and always stopped, and a client on the same domain
+// that speaks the interface through the one QoS table (claim, state commands, tuning,
+// setpoints, all-stop), waiting on waitsets rather than sleeping.
+//
+// Tests run in parallel (ctest -j) must never meet: a service on one test's domain with the
+// same actuator id as another's would be an id conflict (each service refuses that id's
+// commands). So each test process holds a domain of its own (an flock on
+// /tmp/isa-service-test-domain-N.lock, N in 201..230, held until the process exits) and hosts
+// an actuator id of its own (kActuatorId, random per process).
 #pragma once
 
 #include <gtest/gtest.h>
+#include <signal.h>
 #include <sys/types.h>
 
 #include <chrono>
@@ -21,7 +28,8 @@ namespace isa::test {
 using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
 
-inline constexpr std::uint32_t kActuatorId = 1;
+// This test process's actuator id (random, >= 1000; printed by SetUp).
+extern const std::uint32_t kActuatorId;
 
 std::string read_text_file(const std::string& path);
 // Spawns argv with the current environment; the pid, or -1.
@@ -79,6 +87,11 @@ class TestClient {
                                                    std::optional<std::uint32_t> actuator = {},
                                                    std::optional<std::uint64_t> request_id = {},
                                                    std::chrono::milliseconds timeout = 10s);
+  // A state command and every result of it that arrives within `timeout`, up to `count` (one
+  // per service that answers).
+  std::vector<isa_v2_StateCommandResult> command_results(isa_v2_StateCommandKind kind,
+                                                         std::size_t count,
+                                                         std::chrono::milliseconds timeout);
   std::optional<isa_v2_TuningResult> tune(isa_v2_TuningRequest request,
                                           std::chrono::milliseconds timeout = 10s);
   // Sends a motion command; its first result (ACCEPTED or a rejection), and with
@@ -91,6 +104,12 @@ class TestClient {
   // Claim, enable, activate: true when ACTIVE.
   bool claim_and_activate();
   void send_setpoint(double position_m, std::optional<std::uint32_t> actuator = {});
+  // Sends an all-stop (no claim needed) for `actuator` (ALL_ACTUATORS: every one); the request
+  // id it used.
+  std::uint64_t send_all_stop(std::uint32_t actuator);
+  // The AllStopResults of request `request_id` that arrive within `timeout`, up to `count`.
+  std::vector<isa_v2_AllStopResult> all_stop_results(std::uint64_t request_id, std::size_t count,
+                                                     std::chrono::milliseconds timeout);
   // The next Status of the actuator that satisfies pred.
   std::optional<isa_v2_Status> wait_status(std::chrono::milliseconds timeout,
                                            const std::function<bool(const isa_v2_Status&)>& pred);
@@ -139,6 +158,11 @@ class TestClient {
   idl::Writer<isa_v2_OwnershipRequest> ownership_writer_{participant_, ownership_topic_};
   idl::Writer<isa_v2_MotionCommand> motion_writer_{participant_, motion_topic_};
   idl::Reader<isa_v2_MotionResult> motion_result_reader_{participant_, motion_result_topic_, 16};
+  idl::Topic<isa_v2_AllStop> all_stop_topic_{participant_};
+  idl::Topic<isa_v2_AllStopResult> all_stop_result_topic_{participant_};
+  idl::Writer<isa_v2_AllStop> all_stop_writer_{participant_, all_stop_topic_};
+  idl::Reader<isa_v2_AllStopResult> all_stop_result_reader_{participant_, all_stop_result_topic_,
+                                                            16};
 };
 
 class ServiceProcess : public ::testing::Test {
@@ -150,13 +174,20 @@ class ServiceProcess : public ::testing::Test {
   void edit_config(const std::string& pattern, const std::string& replacement);
   // Appends a copy of the configuration's actuator with another id and name.
   void add_actuator(std::uint32_t id, const std::string& name);
-  void start_service();
-  // SIGTERM and the exit status (nullopt: it did not exit in time).
-  std::optional<int> stop_service();
+  // Starts isa-service on the configuration; `extra_args` go on its command line.
+  void start_service(const std::vector<std::string>& extra_args = {});
+  // Sends `signal` and returns the exit status (nullopt: it did not exit in time).
+  std::optional<int> stop_service(int signal = SIGTERM);
+
+  // The command line of one service on the configuration.
+  std::vector<std::string> service_command(const std::vector<std::string>& extra_args) const;
 
   std::string xml_path_, config_path_;
   dds_domainid_t domain_ = 0;
   pid_t pid_ = -1;
+  // Further services on the same configuration (start_other_service), always stopped.
+  std::vector<pid_t> other_pids_;
+  pid_t start_other_service();
 };
 
 }  // namespace isa::test

@@ -8,15 +8,16 @@ namespace isa::test {
 namespace {
 
 TEST_F(ServiceProcess, TwoActuatorsAreIndependent) {
-  add_actuator(2, "rig2");
+  const std::uint32_t second_id = kActuatorId + 1;
+  add_actuator(second_id, "rig2");
   start_service();
-  TestClient first(domain_, 0x2a2a'0001, "first", 1);
-  TestClient second(domain_, 0x2a2a'0002, "second", 2);
+  TestClient first(domain_, 0x2a2a'0001, "first", kActuatorId);
+  TestClient second(domain_, 0x2a2a'0002, "second", second_id);
   ASSERT_TRUE(first.connect(20s));
   ASSERT_TRUE(second.connect(20s));
   ASSERT_TRUE(first.claim_and_activate());
   ASSERT_TRUE(second.claim_and_activate());  // another actuator: another owner is fine
-  const auto refused = first.ownership(isa_v2_OWNERSHIP_CLAIM, 2);
+  const auto refused = first.ownership(isa_v2_OWNERSHIP_CLAIM, second_id);
   ASSERT_TRUE(refused);
   EXPECT_EQ(refused->last_code, isa_v2_RESULT_REJECTED_NOT_OWNER);
 
@@ -31,8 +32,8 @@ TEST_F(ServiceProcess, TwoActuatorsAreIndependent) {
   const auto moved = second.fresh_telemetry(5s);
   const auto held = first.fresh_telemetry(5s);
   ASSERT_TRUE(moved && held);
-  EXPECT_EQ(moved->actuator_id, 2u);
-  EXPECT_EQ(held->actuator_id, 1u);
+  EXPECT_EQ(moved->actuator_id, second_id);
+  EXPECT_EQ(held->actuator_id, kActuatorId);
   EXPECT_NEAR(moved->demand_position_m, 0.070, 1e-6);
   EXPECT_NEAR(held->demand_position_m, before->demand_position_m, 1e-9);
   EXPECT_EQ(held->state, isa_v2_STATE_ACTIVE);

@@ -46,18 +46,73 @@ ActuatorSupervisor::ActuatorSupervisor(Actuator& actuator)
       tuning_(initial_tuning(actuator)),
       motion_bounds_(motion_bounds(actuator.config())) {}
 
-void ActuatorSupervisor::apply(const service::Transition& t) {
+void ActuatorSupervisor::apply(const service::Transition& t, const std::string& detail) {
   if (!t.changed()) return;
   ++epoch_;
   transition_time_ns_ = monotonic_now_ns();
   status_changed_ = true;
   watchdog_armed_ = false;
+  transition_detail_ = t.reason == service::Reason::kStopComplete ? stop_detail_ : detail;
+  if (t.to == service::State::kStopping) stop_detail_ = detail;
   const service::Supervision& s = actuator_.config().supervision;
   const double decel = t.event == service::Event::kQuickStop ? s.quick_stop_deceleration_m_s2
                                                              : s.stop_deceleration_m_s2;
+  stop_deceleration_m_s2_ = decel;
   actuator_.mode_in.write(ModeCommand{t.to, epoch_, decel});
-  spdlog::info("actuator {} ({}): {} -> {} ({})", id(), actuator_.config().name,
-               service::to_string(t.from), service::to_string(t.to), service::to_string(t.reason));
+  spdlog::info("actuator {} ({}): {} -> {} ({}{}{})", id(), actuator_.config().name,
+               service::to_string(t.from), service::to_string(t.to), service::to_string(t.reason),
+               transition_detail_.empty() ? "" : ": ", transition_detail_);
+}
+
+isa_v2_AllStopResult ActuatorSupervisor::on_all_stop(const isa_v2_AllStop& stop) {
+  isa_v2_AllStopResult r{};
+  r.actuator_id = id();
+  r.client_id = stop.client_id;
+  r.request_id = stop.request_id;
+  r.code = isa_v2_RESULT_ACCEPTED;
+  r.state_before = to_idl(machine_.state());
+  const std::string sender = "all-stop from " +
+                             (stop.client_name[0] != '\0' ? std::string(stop.client_name)
+                                                          : std::string("an unnamed client")) +
+                             " (client " + std::to_string(stop.client_id) + ")";
+  const double quick = actuator_.config().supervision.quick_stop_deceleration_m_s2;
+  std::string outcome;
+  if (machine_.state() == service::State::kStopping) {
+    // Already braking, maybe gentler (a hold): brake at the quick-stop rate from here on.
+    if (stop_deceleration_m_s2_ < quick) {
+      ++epoch_;
+      stop_deceleration_m_s2_ = quick;
+      actuator_.mode_in.write(ModeCommand{service::State::kStopping, epoch_, quick});
+    }
+    stop_detail_ = transition_detail_ = sender;
+    status_changed_ = true;
+    outcome = "already stopping: now at the quick-stop deceleration";
+    spdlog::warn("actuator {}: {}: {}", id(), sender, outcome);
+  } else {
+    const service::Transition t = machine_.handle(service::Event::kQuickStop);
+    apply(t, sender);
+    outcome = t.changed() ? std::string(service::to_string(t.reason))
+                          : "stays " + std::string(service::to_string(t.from)) + " (" +
+                                std::string(service::to_string(t.reason)) + ")";
+    if (!t.changed()) spdlog::info("actuator {}: {}: {}", id(), sender, outcome);
+  }
+  r.state_after = to_idl(machine_.state());
+  copy_text(r.reason, outcome + "; " + sender);
+  return r;
+}
+
+void ActuatorSupervisor::set_conflict(const std::optional<std::string>& other) {
+  if (other.value_or("") == gate_.conflict()) return;
+  gate_.set_conflict(other, id());
+  status_changed_ = true;
+  if (!other) {
+    spdlog::warn("actuator {}: id conflict ended: commands accepted again", id());
+    return;
+  }
+  spdlog::error("actuator {}: id conflict: {}; its commands are refused", id(), *other);
+  // Two services moving on one id's commands: bring the motion to rest here.
+  if (machine_.state() == service::State::kActive)
+    apply(machine_.handle(service::Event::kHold), "actuator id conflict with " + *other);
 }
 
 void ActuatorSupervisor::handle(service::Event event) {
@@ -333,6 +388,7 @@ void ActuatorSupervisor::fill_status(isa_v2_Status& st) const {
   std::string reason(service::to_string(last.reason));
   if (last.reason == service::Reason::kFaultDetected && !fault_detail_.empty())
     reason += " (" + fault_detail_ + ")";
+  if (!transition_detail_.empty()) reason += " (" + transition_detail_ + ")";
   copy_text(st.transition_reason, reason);
   st.active_faults = machine_.active_faults();
   st.latched_faults = machine_.latched_faults();
@@ -349,6 +405,7 @@ void ActuatorSupervisor::fill_status(isa_v2_Status& st) const {
   copy_text(st.service_version, ISA_VERSION);
   copy_text(st.git_revision, ISA_GIT_REVISION);
   copy_text(st.plant_parameter_file, c.plant_parameter_file);
+  copy_text(st.conflict, gate_.conflict());
 }
 
 isa_v2_OwnershipStatus ActuatorSupervisor::ownership_status() const {

@@ -47,6 +47,11 @@ class ActuatorSupervisor {
   // ACCEPTED (handed to the RT side) or REJECTED_* with the reason; the end of an accepted
   // motion (COMPLETED / ABORTED) comes later through take_motion_results().
   MotionReply on_motion(const isa_v2_MotionCommand& command);
+  // An all-stop (any client, no claim, never refused for ownership or a conflict: an
+  // emergency stop must always act): ACTIVE and STOPPING go through QUICK_STOP to HOLD at the
+  // quick-stop deceleration, HOLD, DISABLED and FAULT stay. The transition reason names the
+  // sender. Always ACCEPTED.
+  isa_v2_AllStopResult on_all_stop(const isa_v2_AllStop& stop);
   // Motion results that poll() collected from the RT side since the last call.
   std::vector<MotionReply> take_motion_results();
 
@@ -55,6 +60,10 @@ class ActuatorSupervisor {
   void poll();
   // The transition that start-up and shut-down need (init complete, disable).
   void handle(service::Event event);
+  // Another service publishes this actuator id (nullopt: none, or no longer). On a change:
+  // logged, the command gate suspended or resumed, Status.conflict set, and a running
+  // motion decelerated to HOLD.
+  void set_conflict(const std::optional<std::string>& other);
 
   // ---- what Status and OwnershipStatus publish ----
   void fill_status(isa_v2_Status& status) const;
@@ -67,7 +76,9 @@ class ActuatorSupervisor {
   std::uint32_t id() const { return actuator_.config().id; }
 
  private:
-  void apply(const service::Transition& transition);
+  // `detail`: said after the transition's reason in Status (e.g. who sent an all-stop); a
+  // STOPPING's detail stays with the HOLD it ends in.
+  void apply(const service::Transition& transition, const std::string& detail = {});
   void collect_motion_updates();
   std::optional<std::string> check_setpoint(const isa_v2_Setpoint& setpoint);
 
@@ -79,6 +90,8 @@ class ActuatorSupervisor {
   std::uint64_t epoch_ = 0;
   std::int64_t transition_time_ns_ = 0;
   std::string fault_detail_;  // the RT side's text of the first fault, for Status
+  std::string transition_detail_, stop_detail_;  // see apply()
+  double stop_deceleration_m_s2_ = 0.0;          // of the STOPPING in progress
   bool status_changed_ = true;
   // Watchdog: armed by the first setpoint of an ACTIVE epoch.
   std::int64_t last_setpoint_ns_ = 0;

@@ -15,6 +15,7 @@ Verdict CommandGate::claim(std::uint64_t client_id, const std::string& client_na
   if (client_id == 0) {
     return {isa_v2_RESULT_REJECTED_INVALID, "client_id = 0 is reserved for \"nobody\""};
   }
+  if (!conflict_.empty()) return refused_for_conflict();
   if (owner_ != 0 && owner_ != client_id) {
     return {isa_v2_RESULT_REJECTED_NOT_OWNER,
             "owned by " + owner_text(owner_, owner_name_) + ": wait for its release"};
@@ -47,6 +48,7 @@ bool CommandGate::instance_lost(std::uint64_t instance) {
 }
 
 Verdict CommandGate::admit(std::uint64_t client_id, RequestTopic topic, std::uint64_t request_id) {
+  if (!conflict_.empty()) return refused_for_conflict();
   if (owner_ == 0) {
     return {isa_v2_RESULT_REJECTED_NOT_OWNER, "nobody holds command rights: claim them first"};
   }
@@ -63,6 +65,18 @@ Verdict CommandGate::admit(std::uint64_t client_id, RequestTopic topic, std::uin
   }
   last = request_id;
   return {};
+}
+
+void CommandGate::set_conflict(std::optional<std::string> other, std::uint32_t actuator_id) {
+  conflict_ = other.value_or("");
+  conflict_reason_ = conflict_.empty()
+                         ? std::string()
+                         : "actuator id " + std::to_string(actuator_id) + " is also published by " +
+                               conflict_ + ": refused until one of the two leaves the domain";
+}
+
+Verdict CommandGate::refused_for_conflict() const {
+  return {isa_v2_RESULT_REJECTED_CONFLICT, conflict_reason_};
 }
 
 }  // namespace isa::daemon

@@ -12,11 +12,17 @@
 // same id). The ids are kept for the current owner only; a new owner starts afresh. Keeping
 // nothing per non-owner means a flood of requests from ever-new client ids costs no memory.
 //
+// An id conflict (another service publishes this actuator id, conflict_monitor.hpp) suspends
+// every command right: claims and requests are refused with REJECTED_CONFLICT and a reason
+// naming the other service until the conflict ends. A RELEASE is still taken (giving rights
+// back is harmless), and the owner keeps its claim through the conflict.
+//
 // Not RT: runs on the service's DDS thread (the reasons are std::string).
 #pragma once
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "isa/idl/types.hpp"
@@ -44,6 +50,10 @@ class CommandGate {
   // The owner, and only with a request id newer than its last one on `topic`. An accepted
   // request's id becomes the last one.
   Verdict admit(std::uint64_t client_id, RequestTopic topic, std::uint64_t request_id);
+  // `other`: the service that also publishes this id (nullopt: no conflict, or it ended).
+  void set_conflict(std::optional<std::string> other, std::uint32_t actuator_id);
+  // The other service while a conflict lasts (empty: none).
+  const std::string& conflict() const { return conflict_; }
 
   std::uint64_t owner() const { return owner_; }  // 0: nobody
   const std::string& owner_name() const { return owner_name_; }
@@ -53,6 +63,9 @@ class CommandGate {
   std::string owner_name_;
   std::uint64_t owner_instance_ = 0;
   std::array<std::uint64_t, kRequestTopicCount> last_request_id_{};
+  std::string conflict_;
+  std::string conflict_reason_;
+  Verdict refused_for_conflict() const;
 };
 
 }  // namespace isa::daemon

@@ -4,8 +4,10 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <optional>
 #include <random>
 #include <thread>
@@ -13,6 +15,7 @@
 
 #include "actuator.hpp"
 #include "actuator_supervisor.hpp"
+#include "conflict_monitor.hpp"
 #include "isa/idl/bounded_text.hpp"
 #include "isa/idl/dds.hpp"
 #include "isa/idl/v1_compat.hpp"
@@ -28,9 +31,6 @@ namespace {
 
 constexpr std::size_t kTelemetryRingSize = 4096;
 using TelemetryRing = rt::SpscRing<TelemetrySample, kTelemetryRingSize>;
-// The command loop wakes on every request and at least this often: it bounds how late the
-// setpoint watchdog and STOPPING's completion are seen (the watchdog's stated slack).
-constexpr dds_duration_t kCommandPoll_ns = DDS_MSECS(5);
 constexpr std::int64_t kStatusPeriod_ns = 500'000'000;
 // SIGTERM/SIGINT: how long ACTIVE actuators get to decelerate to HOLD before DISABLE.
 constexpr std::int64_t kShutdownStop_ns = 2'000'000'000;
@@ -149,6 +149,28 @@ struct Endpoints {
   }
 };
 
+// Other services' Status (ignore-local: never this service's own), for the id-conflict
+// check. Its own topic entity: v1 is read whether or not this service publishes it.
+template <class Status>
+struct OtherStatus {
+  explicit OtherStatus(const idl::Participant& participant)
+      : topic(participant), reader(participant, topic, 16, idl::LocalSamples::kIgnore) {}
+
+  idl::Topic<Status> topic;
+  idl::Reader<Status> reader;
+};
+
+// The all-stop (v2 only): any client, no claim.
+struct AllStopEndpoints {
+  explicit AllStopEndpoints(const idl::Participant& participant) : participant(participant) {}
+
+  const idl::Participant& participant;
+  idl::Topic<isa_v2_AllStop> topic{participant};
+  idl::Topic<isa_v2_AllStopResult> result_topic{participant};
+  idl::Reader<isa_v2_AllStop> requests{participant, topic, 16};
+  idl::Writer<isa_v2_AllStopResult> results{participant, result_topic};
+};
+
 // The service's DDS side: v2 always, v1 beside it unless the configuration turns it off.
 struct Dds {
   Dds(dds_domainid_t domain, bool publish_v1) : participant(domain), v2(participant) {
@@ -158,8 +180,60 @@ struct Dds {
   idl::Participant participant;
   Endpoints<V2> v2;
   std::optional<Endpoints<V1>> v1;
+  AllStopEndpoints all_stop{participant};
+  OtherStatus<isa_v2_Status> other_status_v2{participant};
+  OtherStatus<isa_v1_Status> other_status_v1{participant};
   idl::GuardCondition guard{participant};
+
+  // Every reader that wakes the command loop.
+  std::vector<dds_entity_t> readers() const {
+    std::vector<dds_entity_t> all = v2.request_readers();
+    if (v1) {
+      const std::vector<dds_entity_t> v1_readers = v1->request_readers();
+      all.insert(all.end(), v1_readers.begin(), v1_readers.end());
+    }
+    all.insert(all.end(), {all_stop.requests.handle(), other_status_v2.reader.handle(),
+                           other_status_v1.reader.handle()});
+    return all;
+  }
 };
+
+// How the conflict check names another service from its Status.
+std::string describe_other(const isa_v2_Status& status) {
+  return "isa-service pid " + std::to_string(status.service_pid) + " on host " +
+         std::string(status.service_host);
+}
+std::string describe_other(const isa_v1_Status&) {
+  return "an older service (isa/v1 Status only: no host or pid)";
+}
+
+// The participant of a writer matched with `reader` (nullopt: not matched, e.g. gone).
+std::optional<dds_guid_t> participant_of(dds_entity_t reader, dds_instance_handle_t writer) {
+  dds_builtintopic_endpoint_t* endpoint = dds_get_matched_publication_data(reader, writer);
+  if (endpoint == nullptr) return std::nullopt;
+  const dds_guid_t participant = endpoint->participant_key;
+  dds_builtintopic_free_endpoint(endpoint);
+  return participant;
+}
+
+// Whether a participant has a writer matched with `reader`.
+bool has_writer_on(dds_entity_t reader, const dds_guid_t& participant) {
+  std::array<dds_instance_handle_t, 64> writers{};
+  const dds_return_t n = dds_get_matched_publications(reader, writers.data(), writers.size());
+  for (dds_return_t i = 0; i < std::min<dds_return_t>(n, writers.size()); ++i) {
+    const std::optional<dds_guid_t> p = participant_of(reader, writers[i]);
+    if (p && std::memcmp(p->v, participant.v, sizeof participant.v) == 0) return true;
+  }
+  return false;
+}
+
+// Which actuator ids a configuration hosts.
+std::vector<std::uint32_t> hosted_ids(const service::ServiceConfig& config) {
+  std::vector<std::uint32_t> ids;
+  for (const service::ActuatorConfig& a : config.actuators)
+    ids.push_back(static_cast<std::uint32_t>(a.id));
+  return ids;
+}
 
 // A request of version V as the service handles it (v2).
 template <class V, class Request>
@@ -226,9 +300,14 @@ std::vector<std::string> check_consistency(const service::ServiceConfig& config)
 }
 
 struct Service::Impl {
-  explicit Impl(service::ServiceConfig c) : config(std::move(c)) {}
+  Impl(service::ServiceConfig c, ServiceOptions o) : config(std::move(c)), options(o) {}
 
   service::ServiceConfig config;
+  ServiceOptions options;
+  // A source of another service's Status is gone once silent for the Status deadline.
+  ConflictMonitor conflicts{
+      hosted_ids(config),
+      idl::qos_profile(idl::TopicKind::kStatus, idl::InterfaceVersion::kV2).deadline_ns};
   const ServiceIdentity identity = ServiceIdentity::of_this_process();
   std::vector<std::unique_ptr<Actuator>> actuators;
   std::vector<ActuatorSupervisor> supervisors;
@@ -453,6 +532,52 @@ struct Service::Impl {
     });
   }
 
+  // Answers once per addressed actuator hosted here; an id not hosted gets no answer (another
+  // service hosts it, or nobody: then the sender hears nothing, which its tool reports).
+  void handle_all_stops() {
+    drain(dds->all_stop.requests, [&](const isa_v2_AllStop& stop, const dds_sample_info_t& info) {
+      if (!info.valid_data) return;
+      for (ActuatorSupervisor& s : supervisors) {
+        if (stop.actuator_id != isa_v2_ALL_ACTUATORS && stop.actuator_id != s.id()) continue;
+        const isa_v2_AllStopResult r = s.on_all_stop(stop);
+        spdlog::warn("all-stop request {} from client {} for actuator {}: {}", r.request_id,
+                     r.client_id, r.actuator_id, r.reason);
+        write_or_warn(dds->all_stop.results, r, "all-stop result");
+      }
+    });
+  }
+
+  // ---- id conflicts (conflict_monitor.hpp) ------------------------------------------------
+  template <class Status>
+  void watch_other_status(idl::Reader<Status>& reader, int version) {
+    drain(reader, [&](const Status& status, const dds_sample_info_t& info) {
+      if (info.instance_state != DDS_IST_ALIVE) {
+        conflicts.gone(status.actuator_id, info.publication_handle, version);
+        return;
+      }
+      if (!info.valid_data) return;
+      constexpr bool v2 = std::is_same_v<Status, isa_v2_Status>;
+      if constexpr (v2) {
+        if (status.service_instance_id == identity.instance_id) return;  // ours after all
+      } else {
+        // A service publishing v2 as well is named by its v2 Status (host, pid): its v1 one,
+        // which may arrive first, is left to that.
+        const std::optional<dds_guid_t> p =
+            participant_of(reader.handle(), info.publication_handle);
+        if (p && has_writer_on(dds->other_status_v2.reader.handle(), *p)) return;
+      }
+      conflicts.seen({status.actuator_id, info.publication_handle, version, describe_other(status),
+                      v2, rt::monotonic_now_ns()});
+    });
+  }
+
+  void check_conflicts() {
+    watch_other_status(dds->other_status_v2.reader, 2);
+    watch_other_status(dds->other_status_v1.reader, 1);
+    conflicts.expire(rt::monotonic_now_ns());
+    for (ActuatorSupervisor& s : supervisors) s.set_conflict(conflicts.conflict(s.id()));
+  }
+
   template <class V>
   void handle_requests(Endpoints<V>& e) {
     handle_ownership(e);
@@ -570,12 +695,7 @@ struct Service::Impl {
 
     idl::WaitSet waitset(dds->participant);
     std::vector<dds_entity_t> conditions;
-    std::vector<dds_entity_t> readers = dds->v2.request_readers();
-    if (dds->v1) {
-      const std::vector<dds_entity_t> v1_readers = dds->v1->request_readers();
-      readers.insert(readers.end(), v1_readers.begin(), v1_readers.end());
-    }
-    for (dds_entity_t reader : readers) {
+    for (dds_entity_t reader : dds->readers()) {
       conditions.push_back(
           idl::check(dds_create_readcondition(reader, DDS_ANY_STATE), "readcondition"));
       waitset.attach(conditions.back(), static_cast<dds_attach_t>(conditions.size()));
@@ -583,7 +703,9 @@ struct Service::Impl {
     waitset.attach(dds->guard.handle(), 0);
     std::int64_t next_status_ns = rt::monotonic_now_ns() + kStatusPeriod_ns;
     while (!stop.load(std::memory_order_acquire)) {
-      waitset.wait(kCommandPoll_ns);
+      waitset.wait(options.command_poll_ns);
+      handle_all_stops();  // first: an emergency stop waits for nothing
+      check_conflicts();
       handle_requests(dds->v2);
       if (dds->v1) handle_requests(*dds->v1);
       poll_supervisors();
@@ -614,8 +736,8 @@ struct Service::Impl {
   }
 };
 
-Service::Service(service::ServiceConfig config)
-    : impl_(std::make_unique<Impl>(std::move(config))) {}
+Service::Service(service::ServiceConfig config, ServiceOptions options)
+    : impl_(std::make_unique<Impl>(std::move(config), options)) {}
 Service::~Service() {
   if (impl_ && impl_->loop) impl_->loop->stop();
 }

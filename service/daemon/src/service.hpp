@@ -8,6 +8,7 @@
 #pragma once
 
 #include <atomic>
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -19,9 +20,17 @@ namespace isa::daemon {
 // Problems that --check-config reports beyond what load_service_config checks (empty: fine).
 std::vector<std::string> check_consistency(const service::ServiceConfig& config);
 
+// Options of the process rather than of the deployment (command-line flags of isa-service).
+struct ServiceOptions {
+  // The command loop wakes on every request (each reader is attached to its waitset) and
+  // at least this often: it bounds how late the setpoint watchdog, a STOPPING's end, an id
+  // conflict's end and the 2 Hz Status are seen to. isa-service --command-poll-ms.
+  std::int64_t command_poll_ns = 5'000'000;
+};
+
 class Service {
  public:
-  explicit Service(service::ServiceConfig config);
+  explicit Service(service::ServiceConfig config, ServiceOptions options = {});
   ~Service();
   Service(const Service&) = delete;
   Service& operator=(const Service&) = delete;

@@ -130,14 +130,22 @@ class Writer : public Entity {
   }
 };
 
+// Whether a reader takes the samples its own participant writes (kIgnore: a process that
+// writes a topic and reads it for other writers only, as the service reads Status).
+enum class LocalSamples { kTake, kIgnore };
+
+// The reader QoS of a profile, with `local` applied (Cyclone's ignore-local, per participant).
+Qos reader_qos(const QosProfile& profile, LocalSamples local);
+
 // Reader with a take buffer of max_samples samples allocated at construction: take() fills
 // it without allocating (for types with sequences Cyclone reuses the buffers it grew once).
 template <class T>
 class Reader : public Entity {
  public:
-  Reader(const Participant& participant, const Topic<T>& topic, std::size_t max_samples)
+  Reader(const Participant& participant, const Topic<T>& topic, std::size_t max_samples,
+         LocalSamples local = LocalSamples::kTake)
       : Entity(check(dds_create_reader(participant.handle(), topic.handle(),
-                                       make_qos(profile_of<T>()).get(), nullptr),
+                                       reader_qos(profile_of<T>(), local).get(), nullptr),
                      "dds_create_reader")),
         samples_(max_samples),
         pointers_(max_samples),

@@ -1,0 +1,95 @@
+// The all-stop (issue 10 item 22): any client, without a claim, stops an actuator someone
+// else owns and moves (QUICK_STOP to HOLD, the reason naming the sender) and hears one
+// AllStopResult per addressed actuator; an id the service does not host gets no answer
+// from it; ALL_ACTUATORS addresses every actuator it hosts.
+#include <cstring>
+
+#include "service_fixture.hpp"
+
+namespace isa::test {
+namespace {
+
+constexpr std::uint64_t kOwnerId = 0x0a11'0001, kOperatorId = 0x0a11'0002;
+
+bool contains(const char* text, const std::string& part) {
+  return std::strstr(text, part.c_str()) != nullptr;
+}
+
+TEST_F(ServiceProcess, AllStopFromAnyClientBringsAnOwnedMotionToHold) {
+  start_service();
+  TestClient owner(domain_, kOwnerId, "all-stop-owner");
+  TestClient operator_console(domain_, kOperatorId, "operator-console");
+  ASSERT_TRUE(owner.connect(20s));
+  ASSERT_TRUE(operator_console.connect(20s));
+  ASSERT_TRUE(owner.claim_and_activate());
+  isa_v2_MotionCommand move{};
+  move.kind = isa_v2_MOTION_MOVE_TO;
+  move.target_position_m = 0.090;
+  move.max_velocity_m_s = 0.05;  // ~0.8 s for 40 mm: still moving when the stop comes
+  const auto started = owner.motion(move, false);
+  ASSERT_TRUE(started);
+  ASSERT_EQ(started->code, isa_v2_RESULT_ACCEPTED) << started->reason;
+  const std::uint64_t move_request = owner.last_request_id();
+  bool moving = false;
+  for (int i = 0; i < 500 && !moving; ++i) {
+    const auto t = owner.next_telemetry(100ms);
+    moving = t && std::abs(t->demand_velocity_m_s) > 0.02;
+  }
+  ASSERT_TRUE(moving) << "the move never picked up speed";
+
+  const std::int64_t sent_ns = monotonic_ns();
+  const std::uint64_t request = operator_console.send_all_stop(kActuatorId);
+  const auto results = operator_console.all_stop_results(request, 1, 5s);
+  ASSERT_EQ(results.size(), 1u);
+  const isa_v2_AllStopResult& r = results.front();
+  EXPECT_EQ(r.actuator_id, kActuatorId);
+  EXPECT_EQ(r.code, isa_v2_RESULT_ACCEPTED) << r.reason;
+  EXPECT_EQ(r.state_before, isa_v2_STATE_ACTIVE);
+  EXPECT_EQ(r.state_after, isa_v2_STATE_STOPPING);
+  EXPECT_TRUE(contains(r.reason, "operator-console")) << r.reason;
+  EXPECT_TRUE(contains(r.reason, std::to_string(kOperatorId))) << r.reason;
+
+  const auto held = owner.wait_status(5s, [](const isa_v2_Status& s) {
+    return s.state == isa_v2_STATE_HOLD && s.previous_state == isa_v2_STATE_STOPPING;
+  });
+  ASSERT_TRUE(held) << "no STOPPING -> HOLD after the all-stop";
+  std::printf("all-stop sent -> HOLD in Status: %.1f ms\n", (monotonic_ns() - sent_ns) / 1e6);
+  EXPECT_TRUE(contains(held->transition_reason, "operator-console")) << held->transition_reason;
+  EXPECT_EQ(held->owner_client_id, kOwnerId);  // the owner keeps its rights
+  const auto ended = owner.motion_end(move_request, 5s);
+  ASSERT_TRUE(ended);
+  EXPECT_EQ(ended->code, isa_v2_RESULT_ABORTED) << ended->reason;
+
+  // At rest already: accepted, the state stays.
+  const std::uint64_t again = operator_console.send_all_stop(kActuatorId);
+  const auto at_rest = operator_console.all_stop_results(again, 1, 5s);
+  ASSERT_EQ(at_rest.size(), 1u);
+  EXPECT_EQ(at_rest.front().code, isa_v2_RESULT_ACCEPTED);
+  EXPECT_EQ(at_rest.front().state_after, isa_v2_STATE_HOLD);
+
+  // An id this service does not host: no answer from it.
+  const std::uint64_t elsewhere = operator_console.send_all_stop(kActuatorId + 7);
+  EXPECT_TRUE(operator_console.all_stop_results(elsewhere, 1, 1s).empty());
+}
+
+TEST_F(ServiceProcess, AllStopForAllActuatorsAnswersForEachHostedActuator) {
+  const std::uint32_t second_id = kActuatorId + 1;
+  add_actuator(second_id, "rig2");
+  start_service();
+  TestClient operator_console(domain_, kOperatorId, "operator-console");
+  ASSERT_TRUE(operator_console.connect(20s));
+  ASSERT_TRUE(operator_console.wait_status(
+      20s, [](const isa_v2_Status& s) { return s.state == isa_v2_STATE_DISABLED; }));
+  const std::uint64_t request = operator_console.send_all_stop(isa_v2_ALL_ACTUATORS);
+  const auto results = operator_console.all_stop_results(request, 2, 5s);
+  ASSERT_EQ(results.size(), 2u);
+  EXPECT_NE(results[0].actuator_id, results[1].actuator_id);
+  for (const isa_v2_AllStopResult& r : results) {
+    EXPECT_TRUE(r.actuator_id == kActuatorId || r.actuator_id == second_id) << r.actuator_id;
+    EXPECT_EQ(r.code, isa_v2_RESULT_ACCEPTED) << r.reason;
+    EXPECT_EQ(r.state_after, isa_v2_STATE_DISABLED);  // at rest: stays
+  }
+}
+
+}  // namespace
+}  // namespace isa::test
