@@ -5,6 +5,7 @@
 #include <signal.h>
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstring>
 
 #include "service_fixture.hpp"
@@ -33,6 +34,12 @@ TEST_F(ServiceProcess, SameActuatorIdOnTwoServicesIsRefusedByBothAndStopsTheMoti
   ASSERT_TRUE(started);
   ASSERT_EQ(started->code, isa_v2_RESULT_ACCEPTED) << started->reason;
   const std::uint64_t sine_request = owner.last_request_id();
+  bool moving = false;
+  for (int i = 0; i < 500 && !moving; ++i) {
+    const auto t = owner.next_telemetry(100ms);
+    moving = t && t->state == isa_v2_STATE_ACTIVE && std::abs(t->demand_velocity_m_s) > 0.005;
+  }
+  ASSERT_TRUE(moving) << "the sine never moved";
 
   const std::int64_t second_started_ns = monotonic_ns();
   const pid_t second = start_other_service();
@@ -106,6 +113,37 @@ TEST_F(ServiceProcess, SameActuatorIdOnTwoServicesIsRefusedByBothAndStopsTheMoti
   const auto activated = owner.command(isa_v2_STATE_COMMAND_ACTIVATE);
   ASSERT_TRUE(activated);
   EXPECT_EQ(activated->code, isa_v2_RESULT_ACCEPTED) << activated->reason;
+}
+
+// An older service publishes only isa/v1/status (no host, no pid): still a conflict, named as
+// such; it ends when that writer goes away.
+TEST_F(ServiceProcess, AnOlderServicesV1StatusForTheSameIdIsAConflictUntilItLeaves) {
+  start_service();
+  TestClient client(domain_, kOwnerId, "conflict-v1");
+  ASSERT_TRUE(client.connect(20s));
+  ASSERT_TRUE(
+      client.wait_status(20s, [](const isa_v2_Status& s) { return s.conflict[0] == '\0'; }));
+  {
+    idl::Participant older(domain_);
+    idl::Topic<isa_v1_Status> topic(older);
+    idl::Writer<isa_v1_Status> writer(older, topic);
+    isa_v1_Status status{};
+    status.actuator_id = kActuatorId;
+    status.state = isa_v1_STATE_DISABLED;
+    ASSERT_TRUE(writer.wait_for_readers(1, DDS_SECS(20)));
+    ASSERT_GE(writer.write(status), 0);
+    const auto conflict = client.wait_status(
+        10s, [](const isa_v2_Status& s) { return contains(s.conflict, "older service"); });
+    ASSERT_TRUE(conflict) << "a v1 Status for the same id was not taken as a conflict";
+    const auto claim = client.ownership(isa_v2_OWNERSHIP_CLAIM);
+    ASSERT_TRUE(claim);
+    EXPECT_EQ(claim->last_code, isa_v2_RESULT_REJECTED_CONFLICT) << claim->last_reason;
+  }  // the older service's participant is deleted: its Status instance is gone
+  EXPECT_TRUE(client.wait_status(10s, [](const isa_v2_Status& s) { return s.conflict[0] == '\0'; }))
+      << "the conflict did not end when the older service left";
+  const auto claim = client.ownership(isa_v2_OWNERSHIP_CLAIM);
+  ASSERT_TRUE(claim);
+  EXPECT_EQ(claim->last_code, isa_v2_RESULT_ACCEPTED) << claim->last_reason;
 }
 
 }  // namespace
