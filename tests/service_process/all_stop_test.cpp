@@ -2,6 +2,7 @@
 // else owns and moves (QUICK_STOP to HOLD, the reason naming the sender) and hears one
 // AllStopResult per addressed actuator; an id the service does not host gets no answer
 // from it; ALL_ACTUATORS addresses every actuator it hosts.
+#include <cmath>
 #include <cstring>
 
 #include "service_fixture.hpp"
@@ -89,6 +90,56 @@ TEST_F(ServiceProcess, AllStopForAllActuatorsAnswersForEachHostedActuator) {
     EXPECT_EQ(r.code, isa_v2_RESULT_ACCEPTED) << r.reason;
     EXPECT_EQ(r.state_after, isa_v2_STATE_DISABLED);  // at rest: stays
   }
+}
+
+// An all-stop during a gentle STOPPING (a HOLD command: 2 m/s^2 in the test configuration)
+// brakes at the quick-stop deceleration (20 m/s^2) from there: the rest of the stop takes
+// well under the time the gentle one would (plant time, which catch_up keeps exact).
+TEST_F(ServiceProcess, AllStopDuringAGentleStopBrakesAtTheQuickStopRate) {
+  constexpr double kGentle_m_s2 = 2.0;
+  start_service();
+  TestClient owner(domain_, kOwnerId, "all-stop-owner");
+  TestClient operator_console(domain_, kOperatorId, "operator-console");
+  ASSERT_TRUE(owner.connect(20s));
+  ASSERT_TRUE(operator_console.connect(20s));
+  ASSERT_TRUE(owner.claim_and_activate());
+  isa_v2_MotionCommand move{};
+  move.kind = isa_v2_MOTION_MOVE_TO;
+  move.target_position_m = 0.095;
+  move.max_velocity_m_s = 0.2;
+  const auto started = owner.motion(move, false);
+  ASSERT_TRUE(started);
+  ASSERT_EQ(started->code, isa_v2_RESULT_ACCEPTED) << started->reason;
+  bool fast = false;
+  for (int i = 0; i < 1000 && !fast; ++i) {
+    const auto t = owner.next_telemetry(100ms);
+    fast = t && std::abs(t->demand_velocity_m_s) > 0.15;
+  }
+  ASSERT_TRUE(fast) << "the move never reached 0.15 m/s";
+  const auto hold = owner.command(isa_v2_STATE_COMMAND_HOLD);
+  ASSERT_TRUE(hold);
+  ASSERT_EQ(hold->state_after, isa_v2_STATE_STOPPING) << hold->reason;
+
+  const std::uint64_t request = operator_console.send_all_stop(kActuatorId);
+  const auto results = operator_console.all_stop_results(request, 1, 5s);
+  ASSERT_EQ(results.size(), 1u);
+  EXPECT_EQ(results.front().state_before, isa_v2_STATE_STOPPING);
+  EXPECT_TRUE(contains(results.front().reason, "quick-stop deceleration"))
+      << results.front().reason;
+  const auto first = owner.fresh_telemetry(1s);
+  ASSERT_TRUE(first);
+  const double v0 = std::abs(first->demand_velocity_m_s);
+  ASSERT_GT(v0, 0.05) << "the gentle stop had nearly ended before the all-stop";
+  double rest_s = NAN;
+  for (int i = 0; i < 5000 && std::isnan(rest_s); ++i) {
+    const auto t = owner.next_telemetry(1s);
+    ASSERT_TRUE(t);
+    if (std::abs(t->demand_velocity_m_s) < 1e-4) rest_s = t->plant_time_s - first->plant_time_s;
+  }
+  ASSERT_FALSE(std::isnan(rest_s));
+  std::printf("from %.3f m/s: at rest after %.1f ms of plant time (gentle: %.1f ms)\n", v0,
+              rest_s * 1e3, v0 / kGentle_m_s2 * 1e3);
+  EXPECT_LT(rest_s, 0.5 * v0 / kGentle_m_s2);
 }
 
 }  // namespace
