@@ -5,8 +5,9 @@
 //
 // The service reads Status (isa/v2, and isa/v1 for older services) with ignore-local, so
 // every sample comes from another participant; each writer of a Status for a hosted id is
-// a source here, named for people by what its Status says (host, pid, instance). A
-// conflict for an id lasts while any source of it is live:
+// a source here, named for people by what its Status says (host and pid; a v1 Status has
+// neither, and the service leaves the v1 Status of a service that also publishes v2 to the
+// v2 one). A conflict for an id lasts while any source of it is live:
 //  - it starts with the first such Status (a service publishes its Status at start-up, on
 //    every change and at 2 Hz, transient-local: a service that joins later sees it at once);
 //  - it ends when the source's Status instance is no longer alive (its writer is gone: the
@@ -28,7 +29,7 @@ class ConflictMonitor {
   // longer is gone.
   ConflictMonitor(std::vector<std::uint32_t> hosted, std::int64_t silence_limit_ns);
 
-  // One Status from another participant (Source says which). Ids not hosted here are ignored.
+  // One Status from another participant. Ids not hosted here are ignored.
   struct Sighting {
     std::uint32_t actuator_id = 0;
     std::uint64_t source = 0;  // the writer's DDS publication handle
