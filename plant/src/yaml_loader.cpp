@@ -4,10 +4,31 @@
 #include <cmath>
 
 namespace isa::config {
+namespace {
 
-YamlLoader::YamlLoader(const YAML::Node& root, std::string origin) : origin_(std::move(origin)) {
-  if (!root.IsMap()) problem("expected a map of sections at the top level");
-  stack_.push_back(Frame{root.IsMap() ? root : YAML::Node(), "", {}});
+// What a node is, for messages that say what was found instead of what was expected.
+const char* kind_of(const YAML::Node& node) {
+  switch (node.Type()) {
+    case YAML::NodeType::Map:
+      return "a map";
+    case YAML::NodeType::Sequence:
+      return "a list";
+    case YAML::NodeType::Scalar:
+      return "a single value";
+    default:
+      return "an empty value";
+  }
+}
+
+}  // namespace
+
+YamlLoader::YamlLoader(const YAML::Node& root, std::string origin, std::string root_path)
+    : origin_(std::move(origin)) {
+  if (!root.IsMap()) {
+    problem(root_path.empty() ? "expected a map of sections at the top level"
+                              : root_path + " must be a map of keys, not " + kind_of(root));
+  }
+  stack_.push_back(Frame{root.IsMap() ? root : YAML::Node(), std::move(root_path), {}});
 }
 
 std::string YamlLoader::key(std::string_view name) const {
@@ -114,6 +135,49 @@ void YamlLoader::flag(std::string_view name, bool& value) {
     return;
   }
   value = parsed;
+}
+
+void YamlLoader::text(std::string_view name, std::string& value) {
+  const YAML::Node* node = field(name, "a text");
+  if (node == nullptr) return;
+  if (!node->IsScalar()) {
+    problem(key(name) + " must be a text, not " + kind_of(*node));
+  } else if (node->Scalar().empty()) {
+    problem(key(name) + " must not be empty");
+  } else {
+    value = node->Scalar();
+  }
+}
+
+void YamlLoader::one_of(std::string_view name, std::size_t& index,
+                        std::span<const std::string_view> words) {
+  std::string allowed;
+  for (const auto& w : words) allowed += (allowed.empty() ? "" : ", ") + std::string(w);
+  const YAML::Node* node = field(name, ("one of: " + allowed).c_str());
+  if (node == nullptr) return;
+  const std::string value =
+      node->IsScalar() ? node->Scalar() : std::string("<") + kind_of(*node) + ">";
+  const auto found = std::find(words.begin(), words.end(), value);
+  if (found == words.end()) {
+    problem(key(name) + " = '" + value + "' is not one of: " + allowed);
+    return;
+  }
+  index = static_cast<std::size_t>(found - words.begin());
+}
+
+YAML::Node YamlLoader::list(std::string_view name, const std::string& what) {
+  const YAML::Node* node = field(name, ("a list of " + what).c_str());
+  if (node == nullptr) return YAML::Node(YAML::NodeType::Undefined);
+  if (!node->IsSequence()) {
+    problem(key(name) + " must be a list of " + what + " (entries starting with '- '), not " +
+            kind_of(*node));
+    return YAML::Node(YAML::NodeType::Undefined);
+  }
+  if (node->size() == 0) {
+    problem(key(name) + " must be a non-empty list of " + what);
+    return YAML::Node(YAML::NodeType::Undefined);
+  }
+  return *node;
 }
 
 void YamlLoader::finish() {

@@ -3,11 +3,14 @@
 #include "isa/service/service_config.hpp"
 
 #include <gtest/gtest.h>
+#include <yaml-cpp/yaml.h>
 
 #include <cmath>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace isa::service {
 namespace {
@@ -77,7 +80,7 @@ TEST(ServiceConfig, TextAndFileGiveTheSame) {
 
 TEST(ServiceConfig, OutOfRangeNamesKeyValueAndRange) {
   EXPECT_PROBLEM(edited("lambda_rad_s: 282.7433388230814", "lambda_rad_s: 5000"),
-                 "test.yaml: actuators[0]: tuning.smc.lambda_rad_s = 5000 is outside the "
+                 "test.yaml: actuators[0].tuning.smc.lambda_rad_s = 5000 is outside the "
                  "allowed range [0.001, 942.4777960769379]");
   EXPECT_PROBLEM(edited("domain_id: 0", "domain_id: 233"),
                  "dds.domain_id = 233 is outside the allowed range [0, 232]");
@@ -97,15 +100,15 @@ TEST(ServiceConfig, NonFiniteAndNonNumbersAreRejected) {
 
 TEST(ServiceConfig, UnknownKeysAreTypos) {
   EXPECT_PROBLEM(edited("setpoint_timeout_s:", "setpoint_timout_s:"),
-                 "actuators[0]: supervision.setpoint_timout_s is not a known key");
+                 "actuators[0].supervision.setpoint_timout_s is not a known key");
   EXPECT_PROBLEM(edited("dds:\n", "dds:\n  colour: blue\n"), "dds.colour is not a known key");
   EXPECT_PROBLEM(edited("    safe_state: hold", "    safe_state: hold\n    speed: 3"),
-                 "actuators[0]: speed is not a known key");
+                 "actuators[0].speed is not a known key");
 }
 
 TEST(ServiceConfig, MissingKeysAreNamed) {
   EXPECT_PROBLEM(edited("      g_factor: 0.32\n", ""),
-                 "actuators[0]: tuning.smc.g_factor is missing (expected a number in [0, 10])");
+                 "actuators[0].tuning.smc.g_factor is missing (expected a number in [0, 10])");
   EXPECT_PROBLEM(edited("    name: rig", ""), "actuators[0].name is missing");
   EXPECT_PROBLEM(edited("  late_policy: catch_up", ""),
                  "rt.late_policy is missing (expected one of: catch_up, skip)");
@@ -184,6 +187,103 @@ TEST(ServiceConfig, EveryProblemIsReportedAtOnce) {
   }
 }
 
+// Issue 10 item 17: yaml-cpp keeps both pairs of a duplicate key and operator[] returns the
+// first, so a text key given twice used to load with its first value.
+TEST(ServiceConfig, EveryKeyGivenTwiceIsAnError) {
+  const std::pair<const char*, const char*> duplicates[] = {
+      {"  late_policy: catch_up", "rt.late_policy"},
+      {"    name: rig", "actuators[0].name"},
+      {"    safe_state: hold", "actuators[0].safe_state"},
+      {"    backend: simulated", "actuators[0].backend"},
+      {"    plant_parameters: default", "actuators[0].plant_parameters"},
+      {"      controller: sliding_mode", "actuators[0].tuning.controller"},
+      {"      demand_source: constrained_trajectory", "actuators[0].tuning.demand_source"},
+      {"  period_s: 100.0e-6", "rt.period_s"},
+      {"        eta_m_s3: 500.0", "actuators[0].tuning.smc.eta_m_s3"}};
+  for (const auto& [line, key] : duplicates) {
+    SCOPED_TRACE(key);
+    EXPECT_PROBLEM(edited(line, std::string(line) + "\n" + line),
+                   std::string("test.yaml: ") + key + " is given more than once");
+  }
+  EXPECT_PROBLEM(sample_text() + "actuators:\n  - id: 2\n",
+                 "test.yaml: actuators is given more than once");
+}
+
+// Issue 10 item 18: the plant's control period and the backend used to be checked by the
+// daemon after the configuration had loaded, so they showed only once everything else was
+// fixed.
+TEST(ServiceConfig, ConsistencyProblemsComeWithEveryOtherProblem) {
+  std::string text = edited("domain_id: 0", "domain_id: -1");
+  text.replace(text.find("backend: simulated"), 18, "backend: hardware");
+  text.replace(text.find("period_s: 100.0e-6"), 18, "period_s: 200.0e-6");
+  text.replace(text.find("eta_m_s3: 500.0"), 15, "eta_m_s3: -1");
+  const std::string problems = problems_of(text);
+  EXPECT_NE(problems.find("dds.domain_id = -1 is outside"), std::string::npos) << problems;
+  EXPECT_NE(problems.find("tuning.smc.eta_m_s3 = -1 is outside"), std::string::npos) << problems;
+  EXPECT_NE(problems.find("test.yaml: actuators[0].backend = hardware is not supported yet"),
+            std::string::npos)
+      << problems;
+  EXPECT_NE(problems.find("test.yaml: actuators[0].plant_parameters: "
+                          "integration.control_period_s = 1e-04 in "),
+            std::string::npos)
+      << problems;
+  EXPECT_NE(problems.find(" must equal rt.period_s = 2e-04"), std::string::npos) << problems;
+  // A period that could not be read is not compared (its own problem says what is wrong).
+  const std::string unread = problems_of(edited("period_s: 100.0e-6", "period_s: fast"));
+  EXPECT_NE(unread.find("rt.period_s = 'fast' is not a number"), std::string::npos) << unread;
+  EXPECT_EQ(unread.find("must equal rt.period_s"), std::string::npos) << unread;
+}
+
+// A map in a YAML tree: its key path ("" for the top level), the node (a handle into the
+// tree) and its keys.
+struct Section {
+  std::string path;
+  YAML::Node node;
+  std::vector<std::string> keys;
+};
+
+void collect_sections(YAML::Node node, const std::string& path, std::vector<Section>& out) {
+  if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      collect_sections(node[i], path + "[" + std::to_string(i) + "]", out);
+    }
+    return;
+  }
+  if (!node.IsMap()) return;
+  Section section{path, node, {}};
+  for (const auto& entry : node) {
+    section.keys.push_back(entry.first.Scalar());
+    collect_sections(entry.second, (path.empty() ? "" : path + ".") + entry.first.Scalar(), out);
+  }
+  out.push_back(section);
+}
+
+// Issue 10 item 19: the "known here" list named only the keys the numeric loader saw (rt
+// without late_policy, four keys of an actuator, "dds, rt" at the top level). Every section
+// of the sample file gets an unknown key; its message must list every key of that section.
+TEST(ServiceConfig, UnknownKeyListsEveryKeyOfItsSection) {
+  std::vector<Section> sample;
+  collect_sections(YAML::Load(sample_text()), "", sample);
+  ASSERT_GE(sample.size(), 9u);  // top, dds, rt, actuators[0] and its five sections
+  for (std::size_t k = 0; k < sample.size(); ++k) {
+    const std::string& path = sample[k].path;
+    SCOPED_TRACE(path.empty() ? "the top level" : path);
+    YAML::Node root = YAML::Load(sample_text());
+    std::vector<Section> sections;
+    collect_sections(root, "", sections);
+    sections.at(k).node["no_such_key"] = 1;
+    const std::string problems = problems_of(YAML::Dump(root));
+    const std::string full = path.empty() ? "no_such_key" : path + ".no_such_key";
+    const auto at = problems.find(full + " is not a known key (known here: ");
+    ASSERT_NE(at, std::string::npos) << problems;
+    const std::string known = problems.substr(at, problems.find(')', at) - at) + ",";
+    for (const std::string& key : sample[k].keys) {
+      EXPECT_NE(known.find(" " + key + ","), std::string::npos)
+          << key << " is not listed: " << known;
+    }
+  }
+}
+
 TEST(ServiceConfig, SupervisionFieldsLoadAndAreRangeChecked) {
   const Supervision& s = load_service_config(kSamplePath).actuators.at(0).supervision;
   EXPECT_EQ(s.sensor_implausible_time_s, 0.01);
@@ -192,7 +292,7 @@ TEST(ServiceConfig, SupervisionFieldsLoadAndAreRangeChecked) {
   EXPECT_EQ(s.position_stale_time_s, 0.005);
   EXPECT_EQ(s.hard_stroke_margin_m, 0.002);
   EXPECT_PROBLEM(edited("sensor_implausible_time_s: 0.01", "sensor_implausible_time_s: -0.01"),
-                 "actuators[0]: supervision.sensor_implausible_time_s = -0.01 is outside the "
+                 "actuators[0].supervision.sensor_implausible_time_s = -0.01 is outside the "
                  "allowed range [0, 10]");
   EXPECT_PROBLEM(edited("sensor_stuck_time_s: 0.05", "sensor_stuck_time_s: 11"),
                  "supervision.sensor_stuck_time_s = 11 is outside the allowed range [0, 10]");
@@ -227,9 +327,9 @@ TEST(ServiceConfig, WrongStructureNamesTheKeyAndWhatWasExpected) {
   // A single value or a list where a section belongs.
   EXPECT_PROBLEM(edited("rt:\n", "rt: 5\nunused:\n"), "test.yaml: rt must be a section");
   EXPECT_PROBLEM(edited("    supervision:\n", "    supervision: [1]\n    unused:\n"),
-                 "actuators[0]: supervision must be a section (a map of keys)");
+                 "actuators[0].supervision must be a section (a map of keys)");
   EXPECT_PROBLEM(edited("    tuning:\n", "    tuning: 3\n    unused:\n"),
-                 "actuators[0]: tuning must be a section (a map of keys)");
+                 "actuators[0].tuning must be a section (a map of keys)");
   EXPECT_PROBLEM("actuators:\n  - 5\n", "actuators[0] must be a map of keys, not a single value");
   EXPECT_PROBLEM(edited("    name: rig", "    name: [rig]"),
                  "actuators[0].name must be a text, not a list");
@@ -241,7 +341,7 @@ TEST(ServiceConfig, WrongStructureNamesTheKeyAndWhatWasExpected) {
   std::string no_tuning = sample_text();
   const auto from = no_tuning.find("    tuning:");
   no_tuning.erase(from, no_tuning.find("    soft_limits:") - from);
-  EXPECT_PROBLEM(no_tuning, "actuators[0]: tuning is missing (expected a section)");
+  EXPECT_PROBLEM(no_tuning, "actuators[0].tuning is missing (expected a section)");
 }
 
 TEST(ServiceConfig, WrongStructureInAFileIsAConfigError) {

@@ -4,8 +4,9 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <filesystem>
-#include <initializer_list>
+#include <limits>
 #include <set>
 
 #include "isa/config/yaml_loader.hpp"
@@ -23,11 +24,7 @@ void section(FieldVisitor& v, std::string_view name, auto&& body) {
   v.end_section();
 }
 
-template <class E>
-struct Word {
-  const char* word;
-  E value;
-};
+using config::Word;
 
 constexpr std::array<Word<BackendKind>, 2> kBackendWords{
     {{"simulated", BackendKind::kSimulated}, {"hardware", BackendKind::kHardware}}};
@@ -64,86 +61,12 @@ class Problems {
   std::vector<std::string> list_;
 };
 
-// `map` without `keys`: the numeric part that YamlLoader checks (duplicates kept, so the
-// loader still reports them). A non-map is returned as it is (the loader reports it).
-YAML::Node without(const YAML::Node& map, std::initializer_list<const char*> keys) {
-  if (!map.IsMap()) return map;
-  YAML::Node out(YAML::NodeType::Map);
-  for (const auto& entry : map) {
-    const bool drop = entry.first.IsScalar() &&
-                      std::any_of(keys.begin(), keys.end(),
-                                  [&](const char* k) { return entry.first.Scalar() == k; });
-    if (!drop) out.force_insert(entry.first, entry.second);
-  }
-  return out;
-}
-
-// The value under `key`, or an undefined node when `map` is not a map or has no such key:
-// yaml-cpp throws a raw "invalid node" when asked the type of a missing key of a const map.
-YAML::Node child(const YAML::Node& map, const char* key) {
-  if (!map.IsMap()) return YAML::Node(YAML::NodeType::Undefined);
-  const YAML::Node node = map[key];
-  return node.IsDefined() ? node : YAML::Node(YAML::NodeType::Undefined);
-}
-
-// What a node is, for messages that say what was found instead of what was expected.
-const char* kind_of(const YAML::Node& node) {
-  switch (node.Type()) {
-    case YAML::NodeType::Map:
-      return "a map";
-    case YAML::NodeType::Sequence:
-      return "a list";
-    case YAML::NodeType::Scalar:
-      return "a single value";
-    default:
-      return "an empty value";
-  }
-}
-
-// A required plain string.
-bool text(const YAML::Node& map, const char* key, const std::string& where, Problems& problems,
-          std::string& out) {
-  const YAML::Node node = child(map, key);
-  if (!node.IsDefined() || node.IsNull()) {
-    problems.add(where + key + " is missing (expected a text)");
-    return false;
-  }
-  if (!node.IsScalar()) {
-    problems.add(where + key + " must be a text, not " + kind_of(node));
-    return false;
-  }
-  out = node.Scalar();
-  return true;
-}
-
-// A required word out of `words`.
-template <class E, std::size_t N>
-void word(const YAML::Node& map, const char* key, const std::string& where,
-          const std::array<Word<E>, N>& words, Problems& problems, E& out) {
-  std::string allowed;
-  for (const auto& w : words) allowed += (allowed.empty() ? "" : ", ") + std::string(w.word);
-  const YAML::Node node = child(map, key);
-  if (!node.IsDefined() || node.IsNull()) {
-    problems.add(where + key + " is missing (expected one of: " + allowed + ")");
-    return;
-  }
-  const std::string value =
-      node.IsScalar() ? node.Scalar() : std::string("<") + kind_of(node) + ">";
-  for (const auto& w : words) {
-    if (value == w.word) {
-      out = w.value;
-      return;
-    }
-  }
-  problems.add(where + key + " = '" + value + "' is not one of: " + allowed);
-}
-
-// Runs a YamlLoader over `node` with `describe`, adding its problems to `problems`.
+// Runs a YamlLoader over `node` with `describe(loader)`, adding its problems to `problems`.
 template <class Describe>
-void load_numbers(const YAML::Node& node, const std::string& origin, Problems& problems,
-                  Describe&& describe) {
+void load(const YAML::Node& node, const std::string& root_path, Problems& problems,
+          Describe&& describe) {
   try {
-    config::YamlLoader loader(node, origin);
+    config::YamlLoader loader(node, problems.origin(), root_path);
     describe(loader);
     loader.finish();
   } catch (const config::ConfigError& e) {
@@ -151,14 +74,21 @@ void load_numbers(const YAML::Node& node, const std::string& origin, Problems& p
   }
 }
 
-void describe_actuator_numbers(ActuatorConfig& a, int& id, FieldVisitor& v) {
+// Every key of an actuator entry; `plant_parameters` is the file's name as written.
+void describe_actuator(ActuatorConfig& a, int& id, std::string& plant_parameters, FieldVisitor& v) {
   v.integer("id", id, {1.0, 2147483647.0});
-  section(v, "soft_limits", [&] { a.soft_limits.describe(v); });
-  section(v, "supervision", [&] { a.supervision.describe(v); });
+  v.text("name", a.name);
+  v.word("backend", kBackendWords, a.backend);
+  v.text("plant_parameters", plant_parameters);
+  v.word("safe_state", kSafeStateWords, a.safe_state);
   section(v, "tuning", [&] {
+    v.word("controller", kControllerWords, a.tuning.controller);
+    v.word("demand_source", kDemandSourceWords, a.tuning.demand_source);
     section(v, "smc", [&] { a.tuning.smc.describe(v); });
     section(v, "linear", [&] { a.tuning.linear.describe(v); });
   });
+  section(v, "soft_limits", [&] { a.soft_limits.describe(v); });
+  section(v, "supervision", [&] { a.supervision.describe(v); });
 }
 
 std::string resolve_plant_path(const std::string& value, const std::string& base_dir) {
@@ -176,39 +106,27 @@ bool valid_name(const std::string& name) {
          });
 }
 
-ActuatorConfig load_actuator(const YAML::Node& node, std::size_t index, const std::string& base_dir,
-                             Problems& problems) {
-  const std::string where = "actuators[" + std::to_string(index) + "].";
+// `period_s`: rt.period_s, NaN if it could not be read.
+ActuatorConfig load_actuator(const YAML::Node& node, std::size_t index, double period_s,
+                             const std::string& base_dir, Problems& problems) {
+  const std::string path = "actuators[" + std::to_string(index) + "]";
+  const std::string where = path + ".";
   ActuatorConfig a;
-  if (!node.IsMap()) {
-    problems.add("actuators[" + std::to_string(index) + "] must be a map of keys, not " +
-                 kind_of(node));
-    return a;
-  }
-  // Words and texts here; numbers, flags and unknown keys by the YamlLoader.
-  if (text(node, "name", where, problems, a.name) && !valid_name(a.name)) {
+  int id = 0;
+  std::string plant_value;
+  load(node, path, problems, [&](FieldVisitor& v) { describe_actuator(a, id, plant_value, v); });
+  a.id = static_cast<std::uint32_t>(id);
+  if (!a.name.empty() && !valid_name(a.name)) {
     problems.add(where + "name = '" + a.name + "' must be 1.." + std::to_string(kMaxNameLength) +
                  " characters of A-Z a-z 0-9 _ . -");
   }
-  word(node, "backend", where, kBackendWords, problems, a.backend);
-  word(node, "safe_state", where, kSafeStateWords, problems, a.safe_state);
-  const YAML::Node tuning = child(node, "tuning");
-  if (tuning.IsMap()) {
-    word(tuning, "controller", where + "tuning.", kControllerWords, problems, a.tuning.controller);
-    word(tuning, "demand_source", where + "tuning.", kDemandSourceWords, problems,
-         a.tuning.demand_source);
+  // Only the simulated plant has a backend so far: refused here, with everything else.
+  if (a.backend != BackendKind::kSimulated) {
+    problems.add(where + "backend = hardware is not supported yet (only simulated)");
   }
 
-  YAML::Node numbers = without(node, {"name", "backend", "safe_state", "plant_parameters"});
-  if (tuning.IsMap()) numbers["tuning"] = without(tuning, {"controller", "demand_source"});
-  int id = 0;
-  load_numbers(numbers, problems.origin() + ": actuators[" + std::to_string(index) + "]", problems,
-               [&](FieldVisitor& v) { describe_actuator_numbers(a, id, v); });
-  a.id = static_cast<std::uint32_t>(id);
-
-  std::string plant_value;
   bool plant_loaded = false;
-  if (text(node, "plant_parameters", where, problems, plant_value)) {
+  if (!plant_value.empty()) {
     a.plant_parameter_file = resolve_plant_path(plant_value, base_dir);
     try {
       a.plant = plant::load_plant_params(a.plant_parameter_file);
@@ -225,6 +143,14 @@ ActuatorConfig load_actuator(const YAML::Node& node, std::size_t index, const st
     problems.add(where + "soft_limits.min_position_m = " + format_number(l.min_position_m) +
                  " must be below " + where +
                  "soft_limits.max_position_m = " + format_number(l.max_position_m));
+  }
+  // The simulated plant advances one control period per loop period.
+  const double plant_period_s = a.plant.integration.control_period_s;
+  if (plant_loaded && std::isfinite(period_s) &&
+      std::abs(plant_period_s - period_s) > 1e-12 * std::max(1.0, plant_period_s)) {
+    problems.add(where + "plant_parameters: integration.control_period_s = " +
+                 format_number(plant_period_s) + " in " + a.plant_parameter_file +
+                 " must equal rt.period_s = " + format_number(period_s));
   }
   if (plant_loaded && l.max_position_m > a.plant.geometry.stroke_m) {
     problems.add(where + "soft_limits.max_position_m = " + format_number(l.max_position_m) +
@@ -270,6 +196,7 @@ void RtOptions::describe(FieldVisitor& v) {
   v.integer("cpu", cpu, {-1.0, 1023.0});
   v.flag("lock_memory", lock_memory);
   v.integer("max_consecutive_late_cycles", max_consecutive_late_cycles, {0.0, 1e6});
+  v.word("late_policy", kLatePolicyWords, late_policy);
 }
 
 void SoftLimits::describe(FieldVisitor& v) {
@@ -299,42 +226,26 @@ ServiceConfig parse(const YAML::Node& root, const std::string& origin,
                     const std::string& base_dir) {
   Problems problems(origin);
   ServiceConfig c;
-  if (!root.IsMap()) {
-    problems.add(std::string("expected a map of sections at the top level, not ") + kind_of(root));
-    problems.throw_if_any();
-  }
-
-  const YAML::Node rt = child(root, "rt");
-  if (rt.IsMap()) word(rt, "late_policy", "rt.", kLatePolicyWords, problems, c.rt.late_policy);
-  YAML::Node numbers = without(root, {"actuators"});
-  if (rt.IsMap()) numbers["rt"] = without(rt, {"late_policy"});
-  load_numbers(numbers, origin, problems, [&](FieldVisitor& v) {
-    section(v, "dds", [&] { c.dds.describe(v); });
-    section(v, "rt", [&] { c.rt.describe(v); });
+  // Unknown until read: the actuators' checks against it skip a period that was not read.
+  c.rt.period_s = std::numeric_limits<double>::quiet_NaN();
+  YAML::Node actuators;
+  load(root, "", problems, [&](config::YamlLoader& loader) {
+    section(loader, "dds", [&] { c.dds.describe(loader); });
+    section(loader, "rt", [&] { c.rt.describe(loader); });
+    actuators = loader.list("actuators", "actuators");
   });
 
-  const YAML::Node actuators = child(root, "actuators");
-  if (!actuators.IsDefined() || actuators.IsNull()) {
-    problems.add("actuators is missing (expected a list of actuators)");
-  } else if (!actuators.IsSequence()) {
-    problems.add(std::string("actuators must be a list of actuators (entries starting with '- '), "
-                             "not ") +
-                 kind_of(actuators));
-  } else if (actuators.size() == 0) {
-    problems.add("actuators must be a non-empty list of actuators");
-  } else {
-    std::set<std::uint32_t> ids;
-    std::set<std::string> names;
-    for (std::size_t i = 0; i < actuators.size(); ++i) {
-      c.actuators.push_back(load_actuator(actuators[i], i, base_dir, problems));
-      const ActuatorConfig& a = c.actuators.back();
-      const std::string where = "actuators[" + std::to_string(i) + "].";
-      if (a.id != 0 && !ids.insert(a.id).second) {
-        problems.add(where + "id = " + std::to_string(a.id) + " is used by another actuator");
-      }
-      if (!a.name.empty() && !names.insert(a.name).second) {
-        problems.add(where + "name = '" + a.name + "' is used by another actuator");
-      }
+  std::set<std::uint32_t> ids;
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < actuators.size(); ++i) {
+    c.actuators.push_back(load_actuator(actuators[i], i, c.rt.period_s, base_dir, problems));
+    const ActuatorConfig& a = c.actuators.back();
+    const std::string where = "actuators[" + std::to_string(i) + "].";
+    if (a.id != 0 && !ids.insert(a.id).second) {
+      problems.add(where + "id = " + std::to_string(a.id) + " is used by another actuator");
+    }
+    if (!a.name.empty() && !names.insert(a.name).second) {
+      problems.add(where + "name = '" + a.name + "' is used by another actuator");
     }
   }
   problems.throw_if_any();

@@ -35,10 +35,7 @@ bool load(const std::string& path, isa::service::ServiceConfig& config) {
     std::fprintf(stderr, "%s: %s\n", path.c_str(), e.what());
     return false;
   }
-  const std::vector<std::string> problems = isa::daemon::check_consistency(config);
-  for (const std::string& problem : problems)
-    std::fprintf(stderr, "%s: %s\n", path.c_str(), problem.c_str());
-  return problems.empty();
+  return true;
 }
 
 }  // namespace

@@ -9,15 +9,10 @@
 
 #include <atomic>
 #include <memory>
-#include <string>
-#include <vector>
 
 #include "isa/service/service_config.hpp"
 
 namespace isa::daemon {
-
-// Problems that --check-config reports beyond what load_service_config checks (empty: fine).
-std::vector<std::string> check_consistency(const service::ServiceConfig& config);
 
 class Service {
  public:

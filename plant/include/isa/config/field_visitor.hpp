@@ -3,6 +3,9 @@
 // Not real-time: configuration time only.
 #pragma once
 
+#include <array>
+#include <cstddef>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -16,6 +19,13 @@ struct Range {
   double max;
 };
 
+// One of a fixed list of words naming the values of an enumeration.
+template <class E>
+struct Word {
+  std::string_view word;
+  E value;
+};
+
 class FieldVisitor {
  public:
   virtual ~FieldVisitor() = default;
@@ -24,6 +34,24 @@ class FieldVisitor {
   virtual void number(std::string_view name, double& value, Range range) = 0;
   virtual void integer(std::string_view name, int& value, Range range) = 0;
   virtual void flag(std::string_view name, bool& value) = 0;
+  // A non-empty plain text, and one word out of `words` (`index` into it). Visitors that only
+  // care about numbers (the range validator, writers of number-only sets) ignore both.
+  virtual void text(std::string_view /*name*/, std::string& /*value*/) {}
+  virtual void one_of(std::string_view /*name*/, std::size_t& /*index*/,
+                      std::span<const std::string_view> /*words*/) {}
+
+  // An enumeration spelt as one of `words`: one_of on its index.
+  template <class E, std::size_t N>
+  void word(std::string_view name, const std::array<Word<E>, N>& words, E& value) {
+    std::array<std::string_view, N> spellings;
+    std::size_t index = 0;
+    for (std::size_t i = 0; i < N; ++i) {
+      spellings[i] = words[i].word;
+      if (words[i].value == value) index = i;
+    }
+    one_of(name, index, spellings);
+    value = words[index].value;
+  }
 };
 
 // A configuration error; what() lists every problem found, one per line, each naming the key

@@ -4,8 +4,9 @@
 //
 // Loading is strict, like the plant parameter file: every field is required, numbers must be
 // finite and inside their range, names must be one of the listed words, unknown keys (typos)
-// are errors, and cross-field rules are checked (soft limits inside the stroke, unique ids
-// and names). Every problem is collected and reported together in one config::ConfigError,
+// and keys given twice are errors, and cross-field rules are checked (soft limits inside the
+// stroke, the plant's control period equal to rt.period_s, unique ids and names, only
+// backends that exist). Every problem is collected and reported together in one config::ConfigError,
 // each naming the key, the value and what is allowed.
 // Not real-time: configuration time only.
 #pragma once
@@ -62,7 +63,7 @@ struct RtOptions {
   int max_consecutive_late_cycles = 10;  // this many late wake-ups in a row: rt_overrun; 0: off
   LatePolicy late_policy = LatePolicy::kCatchUp;
 
-  void describe(config::FieldVisitor& visitor);  // the numbers and flags (not late_policy)
+  void describe(config::FieldVisitor& visitor);
 };
 
 // Soft stroke limits: setpoints and motion targets outside them are rejected, the demand is
