@@ -9,6 +9,10 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libsundials-dev
   cyclonedds-dev cyclonedds-tools libddsc0debian
+  # The Fast DDS interoperability test (tests/fastdds): Fast DDS 2.9 and its code generator,
+  # which runs on Java but does not depend on a JRE itself. About 85 MB to download, 250 MB
+  # installed, 1-2 min.
+  libfastrtps-dev fastddsgen default-jre-headless
   python3 python3-matplotlib python3-numpy
 )
 

@@ -5,7 +5,8 @@ find_package(spdlog REQUIRED)
 find_package(Threads REQUIRED)
 
 add_library(isa_daemon STATIC
-  src/actuator.cpp src/actuator_supervisor.cpp src/command_gate.cpp src/service.cpp
+  src/actuator.cpp src/actuator_supervisor.cpp src/command_gate.cpp src/qos_mismatch_monitor.cpp
+  src/service.cpp
   src/telemetry_message.cpp src/tuning.cpp)
 target_include_directories(isa_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(isa_daemon PUBLIC isa::service_config isa::state_machine isa::control

@@ -1,7 +1,8 @@
-# The daemon's DDS-free parts (command rights, tuning decisions).
+# The daemon's parts (command rights, tuning decisions, faults; the QoS mismatch monitor on a
+# private loopback domain).
 add_executable(isa_daemon_tests command_gate_test.cpp tuning_test.cpp actuator_fault_test.cpp
-  ${PROJECT_SOURCE_DIR}/tests/control/allocation_counter.cpp)
+  qos_mismatch_monitor_test.cpp ${PROJECT_SOURCE_DIR}/tests/control/allocation_counter.cpp)
 target_include_directories(isa_daemon_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/control)
-target_link_libraries(isa_daemon_tests PRIVATE isa_daemon GTest::gtest_main)
+target_link_libraries(isa_daemon_tests PRIVATE isa_daemon isa_idl_test_support GTest::gtest_main)
 target_compile_definitions(isa_daemon_tests PRIVATE ISA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(isa_daemon_tests DISCOVERY_TIMEOUT 30)

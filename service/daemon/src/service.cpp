@@ -20,6 +20,7 @@
 #include "isa/rt/periodic_loop.hpp"
 #include "isa/rt/spsc_ring.hpp"
 #include "isa/rt/wakeup.hpp"
+#include "qos_mismatch_monitor.hpp"
 #include "telemetry_message.hpp"
 
 namespace isa::daemon {
@@ -207,23 +208,6 @@ void write_or_warn(idl::Writer<T>& writer, const T& sample, const char* what) {
 }
 
 }  // namespace
-
-std::vector<std::string> check_consistency(const service::ServiceConfig& config) {
-  std::vector<std::string> problems;
-  for (const service::ActuatorConfig& a : config.actuators) {
-    const double plant_period = a.plant.integration.control_period_s;
-    if (std::abs(plant_period - config.rt.period_s) > 1e-12 * std::max(1.0, plant_period)) {
-      problems.push_back("actuators[" + a.name + "]: the plant parameter file's control period " +
-                         std::to_string(plant_period) + " s differs from rt.period_s = " +
-                         std::to_string(config.rt.period_s) + " s");
-    }
-    if (a.backend != service::BackendKind::kSimulated) {
-      problems.push_back("actuators[" + a.name +
-                         "].backend = hardware is not supported yet (only simulated)");
-    }
-  }
-  return problems;
-}
 
 struct Service::Impl {
   explicit Impl(service::ServiceConfig c) : config(std::move(c)) {}
@@ -581,6 +565,8 @@ struct Service::Impl {
       waitset.attach(conditions.back(), static_cast<dds_attach_t>(conditions.size()));
     }
     waitset.attach(dds->guard.handle(), 0);
+    QosMismatchMonitor qos_monitor(dds->participant.handle(), readers,
+                                   [](const std::string& line) { spdlog::warn("{}", line); });
     std::int64_t next_status_ns = rt::monotonic_now_ns() + kStatusPeriod_ns;
     while (!stop.load(std::memory_order_acquire)) {
       waitset.wait(kCommandPoll_ns);
@@ -589,6 +575,7 @@ struct Service::Impl {
       poll_supervisors();
       if (rt::monotonic_now_ns() >= next_status_ns) {
         periodic_status();
+        qos_monitor.poll(rt::monotonic_now_ns());
         next_status_ns += kStatusPeriod_ns;
         if (next_status_ns < rt::monotonic_now_ns())
           next_status_ns = rt::monotonic_now_ns() + kStatusPeriod_ns;
