@@ -91,6 +91,38 @@ TEST_F(QosMismatchMonitorTest, AMatchingWriterIsNotReported) {
   dds_delete(writer);
 }
 
+// More writers than one batch of the built-in reader: each refused one is still found.
+TEST_F(QosMismatchMonitorTest, NamesEveryRefusedWriterAmongMany) {
+  std::vector<dds_entity_t> writers;
+  for (int i = 0; i < 100; ++i) {
+    writers.push_back(
+        state_command_writer(client_, client_topic_, DDS_LIVELINESS_AUTOMATIC, DDS_MSECS(500)));
+  }
+  ASSERT_TRUE(reader_.wait_for_writers(100, DDS_SECS(5)));
+  const dds_entity_t two_s =
+      state_command_writer(client_, client_topic_, DDS_LIVELINESS_AUTOMATIC, DDS_SECS(2));
+  const dds_entity_t infinite =
+      state_command_writer(client_, client_topic_, DDS_LIVELINESS_AUTOMATIC, DDS_INFINITY);
+  const auto deadline = std::chrono::steady_clock::now() + 5s;
+  for (std::int64_t now_ns = 0; reports_.size() < 2 && std::chrono::steady_clock::now() < deadline;
+       now_ns += 10'000'000) {
+    monitor_.poll(now_ns);
+    std::this_thread::sleep_for(10ms);
+  }
+  ASSERT_EQ(reports_.size(), 2u);
+  for (const dds_entity_t writer : {two_s, infinite}) {
+    dds_guid_t guid{};
+    ASSERT_EQ(dds_get_guid(writer, &guid), DDS_RETCODE_OK);
+    const std::string name = "refused writer " + guid_text(guid);
+    EXPECT_TRUE(reports_[0].find(name) != std::string::npos ||
+                reports_[1].find(name) != std::string::npos)
+        << name << " not in:\n"
+        << reports_[0] << "\n"
+        << reports_[1];
+  }
+  for (const dds_entity_t w : writers) dds_delete(w);
+}
+
 TEST(QosIncompatibilities, EachPolicyTheInterfaceSets) {
   const idl::Qos requested = idl::make_qos(idl::profile_of<isa_v2_OwnershipRequest>());
   const idl::Qos offered = idl::make_qos(idl::profile_of<isa_v2_OwnershipRequest>());

@@ -17,14 +17,13 @@ namespace {
 
 using config::FieldVisitor;
 using config::format_number;
+using config::Word;
 
 void section(FieldVisitor& v, std::string_view name, auto&& body) {
   v.begin_section(name);
   body();
   v.end_section();
 }
-
-using config::Word;
 
 constexpr std::array<Word<BackendKind>, 2> kBackendWords{
     {{"simulated", BackendKind::kSimulated}, {"hardware", BackendKind::kHardware}}};

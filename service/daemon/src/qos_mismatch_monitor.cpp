@@ -99,48 +99,75 @@ QosMismatchMonitor::QosMismatchMonitor(dds_entity_t participant,
     if (topic < 0 || dds_get_name(topic, name, sizeof name) < 0) continue;
     dds_qos_t* qos = dds_create_qos();
     dds_get_qos(reader, qos);
-    watched_.push_back(Watched{reader, name, qos});
+    watched_.push_back(Watched{reader, name, qos, std::nullopt});
   }
 }
 
 QosMismatchMonitor::~QosMismatchMonitor() {
   for (Watched& w : watched_) dds_delete_qos(w.requested);
+  for (auto& [guid, writer] : writers_) dds_delete_qos(writer.offered);
   dds_delete(publications_);
 }
 
 void QosMismatchMonitor::poll(std::int64_t now_ns) {
+  // How long a counted incompatibility waits for its writer's discovery data.
+  constexpr std::int64_t kPendingFor_ns = 5'000'000'000;
+  update_writers();
+  std::erase_if(last_report_ns_,
+                [&](const auto& entry) { return now_ns - entry.second >= repeat_after_ns_; });
   for (Watched& w : watched_) {
     dds_requested_incompatible_qos_status_t status{};
     if (dds_get_requested_incompatible_qos_status(w.reader, &status) < 0) continue;
-    if (status.total_count_change > 0) w.pending = true;
-    if (w.pending) report_writers(w, now_ns);
+    if (status.total_count_change > 0) w.pending_since_ns = now_ns;
+    if (!w.pending_since_ns) continue;
+    report_writers(w, now_ns);
+    if (w.pending_since_ns && now_ns - *w.pending_since_ns > kPendingFor_ns) {
+      w.pending_since_ns.reset();
+    }
+  }
+}
+
+void QosMismatchMonitor::update_writers() {
+  constexpr std::size_t kBatch = 64;
+  std::array<dds_sample_info_t, kBatch> infos{};
+  for (;;) {
+    std::array<void*, kBatch> samples{};  // null: Cyclone lends its own (returned below)
+    const dds_return_t n = dds_take(publications_, samples.data(), infos.data(), kBatch, kBatch);
+    if (n <= 0) break;
+    for (dds_return_t i = 0; i < n; ++i) {
+      const auto* writer = static_cast<const dds_builtintopic_endpoint_t*>(samples[i]);
+      const std::string guid = guid_text(writer->key);  // valid in invalid samples too
+      const auto known = writers_.find(guid);
+      if (known != writers_.end()) {
+        dds_delete_qos(known->second.offered);
+        writers_.erase(known);
+      }
+      if (infos[i].valid_data && infos[i].instance_state == DDS_IST_ALIVE) {
+        dds_qos_t* offered = dds_create_qos();
+        dds_copy_qos(offered, writer->qos);
+        writers_.emplace(guid, KnownWriter{writer->topic_name, writer->type_name,
+                                           guid_text(writer->participant_key), offered});
+      }
+    }
+    dds_return_loan(publications_, samples.data(), n);
   }
 }
 
 void QosMismatchMonitor::report_writers(Watched& watched, std::int64_t now_ns) {
-  constexpr std::size_t kBatch = 64;
-  std::array<void*, kBatch> samples{};
-  std::array<dds_sample_info_t, kBatch> infos{};
-  // read, not take: the built-in reader keeps every writer known, for later incompatibilities.
-  const dds_return_t n = dds_read(publications_, samples.data(), infos.data(), kBatch, kBatch);
-  for (dds_return_t i = 0; i < n; ++i) {
-    if (!infos[i].valid_data || infos[i].instance_state != DDS_IST_ALIVE) continue;
-    const auto* writer = static_cast<const dds_builtintopic_endpoint_t*>(samples[i]);
-    if (watched.topic != writer->topic_name) continue;
-    const std::vector<std::string> why = qos_incompatibilities(writer->qos, watched.requested);
+  for (const auto& [guid, writer] : writers_) {
+    if (writer.topic != watched.topic) continue;
+    const std::vector<std::string> why = qos_incompatibilities(writer.offered, watched.requested);
     if (why.empty()) continue;
-    watched.pending = false;
-    const std::string guid = guid_text(writer->key);
-    auto last = last_report_ns_.find(guid);
+    watched.pending_since_ns.reset();
+    const auto last = last_report_ns_.find(guid);
     if (last != last_report_ns_.end() && now_ns - last->second < repeat_after_ns_) continue;
     last_report_ns_[guid] = now_ns;
     std::string text = watched.topic + ": refused writer " + guid + " of participant " +
-                       guid_text(writer->participant_key) + " (type " + writer->type_name +
+                       writer.participant + " (type " + writer.type +
                        "), its samples are not received: it offers ";
     for (std::size_t k = 0; k < why.size(); ++k) text += (k == 0 ? "" : "; ") + why[k];
     report_(text + " (idl/README.md: what a client must offer)");
   }
-  if (n > 0) dds_return_loan(publications_, samples.data(), n);
 }
 
 }  // namespace isa::daemon

@@ -1,8 +1,9 @@
 // Names the writers that the service's readers refuse for an incompatible QoS (issue 10
 // item 7). Cyclone's REQUESTED_INCOMPATIBLE_QOS status gives only a count and the last
 // policy id, so a foreign client whose writer offers, say, the default infinite liveliness
-// lease is refused in silence and its claim times out. On a new incompatibility this reads
-// the DCPSPublication built-in topic for the writers on the reader's topic, compares their
+// lease is refused in silence and its claim times out. The monitor keeps every writer the
+// DCPSPublication built-in topic announces; on a new incompatibility it takes the writers
+// on the reader's topic, compares their
 // offered QoS with the reader's requested QoS (reliability, durability, deadline,
 // liveliness: the policies the interface sets) and reports each offender: its GUID, its
 // participant's GUID, what it offers and what the service requires.
@@ -16,6 +17,7 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -40,13 +42,19 @@ class QosMismatchMonitor {
     dds_entity_t reader;
     std::string topic;
     dds_qos_t* requested;  // the reader's QoS
-    // Incompatibilities counted but whose writer was not yet in DCPSPublication (discovery
-    // data and the status can arrive in either order): looked for again on the next poll.
-    bool pending = false;
+    // When an incompatibility was counted whose writer is not known yet (discovery data and
+    // the status may arrive in either order): looked for on later polls, for a while.
+    std::optional<std::int64_t> pending_since_ns;
   };
+  struct KnownWriter {
+    std::string topic, type, participant;
+    dds_qos_t* offered;
+  };
+  void update_writers();
   void report_writers(Watched& watched, std::int64_t now_ns);
 
-  dds_entity_t publications_;  // DCPSPublication reader
+  dds_entity_t publications_;                   // DCPSPublication reader
+  std::map<std::string, KnownWriter> writers_;  // every writer discovered, by GUID
   std::vector<Watched> watched_;
   Report report_;
   std::int64_t repeat_after_ns_;
