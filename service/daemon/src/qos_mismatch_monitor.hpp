@@ -2,11 +2,10 @@
 // item 7). Cyclone's REQUESTED_INCOMPATIBLE_QOS status gives only a count and the last
 // policy id, so a foreign client whose writer offers, say, the default infinite liveliness
 // lease is refused in silence and its claim times out. The monitor keeps every writer the
-// DCPSPublication built-in topic announces; on a new incompatibility it takes the writers
-// on the reader's topic, compares their
-// offered QoS with the reader's requested QoS (reliability, durability, deadline,
-// liveliness: the policies the interface sets) and reports each offender: its GUID, its
-// participant's GUID, what it offers and what the service requires.
+// DCPSPublication built-in topic announces; on a new incompatibility it compares the offered
+// QoS of the writers on the reader's topic with the reader's requested QoS (reliability,
+// durability, deadline, liveliness: the policies the interface sets) and reports each
+// offender: its GUID, its participant's GUID, what it offers and what the service requires.
 //
 // Not real-time: polled by the command loop. Rate-limited: one report per writer per
 // `repeat_after_ns` (a writer that keeps coming back is not reported on every return).
