@@ -6,6 +6,7 @@ find_package(Threads REQUIRED)
 
 add_library(isa_daemon STATIC
   src/actuator.cpp src/actuator_supervisor.cpp src/command_gate.cpp src/conflict_monitor.cpp
+  src/qos_mismatch_monitor.cpp
   src/service.cpp
   src/telemetry_message.cpp src/tuning.cpp)
 target_include_directories(isa_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)

@@ -23,6 +23,7 @@
 #include "isa/rt/periodic_loop.hpp"
 #include "isa/rt/spsc_ring.hpp"
 #include "isa/rt/wakeup.hpp"
+#include "qos_mismatch_monitor.hpp"
 #include "telemetry_message.hpp"
 
 namespace isa::daemon {
@@ -281,23 +282,6 @@ void write_or_warn(idl::Writer<T>& writer, const T& sample, const char* what) {
 }
 
 }  // namespace
-
-std::vector<std::string> check_consistency(const service::ServiceConfig& config) {
-  std::vector<std::string> problems;
-  for (const service::ActuatorConfig& a : config.actuators) {
-    const double plant_period = a.plant.integration.control_period_s;
-    if (std::abs(plant_period - config.rt.period_s) > 1e-12 * std::max(1.0, plant_period)) {
-      problems.push_back("actuators[" + a.name + "]: the plant parameter file's control period " +
-                         std::to_string(plant_period) + " s differs from rt.period_s = " +
-                         std::to_string(config.rt.period_s) + " s");
-    }
-    if (a.backend != service::BackendKind::kSimulated) {
-      problems.push_back("actuators[" + a.name +
-                         "].backend = hardware is not supported yet (only simulated)");
-    }
-  }
-  return problems;
-}
 
 struct Service::Impl {
   Impl(service::ServiceConfig c, ServiceOptions o) : config(std::move(c)), options(o) {}
@@ -695,12 +679,15 @@ struct Service::Impl {
 
     idl::WaitSet waitset(dds->participant);
     std::vector<dds_entity_t> conditions;
-    for (dds_entity_t reader : dds->readers()) {
+    const std::vector<dds_entity_t> readers = dds->readers();
+    for (dds_entity_t reader : readers) {
       conditions.push_back(
           idl::check(dds_create_readcondition(reader, DDS_ANY_STATE), "readcondition"));
       waitset.attach(conditions.back(), static_cast<dds_attach_t>(conditions.size()));
     }
     waitset.attach(dds->guard.handle(), 0);
+    QosMismatchMonitor qos_monitor(dds->participant.handle(), readers,
+                                   [](const std::string& line) { spdlog::warn("{}", line); });
     std::int64_t next_status_ns = rt::monotonic_now_ns() + kStatusPeriod_ns;
     while (!stop.load(std::memory_order_acquire)) {
       waitset.wait(options.command_poll_ns);
@@ -711,6 +698,7 @@ struct Service::Impl {
       poll_supervisors();
       if (rt::monotonic_now_ns() >= next_status_ns) {
         periodic_status();
+        qos_monitor.poll(rt::monotonic_now_ns());
         next_status_ns += kStatusPeriod_ns;
         if (next_status_ns < rt::monotonic_now_ns())
           next_status_ns = rt::monotonic_now_ns() + kStatusPeriod_ns;
