@@ -17,6 +17,10 @@ rt:
                                   # Off here: with catch_up the simulated plant keeps exact time, so
                                   # a loaded host delays the loop but does not harm the control.
                                   # A hardware backend wants it on (e.g. 10).
+  max_stall_s: 0.01               # a loop stall (a wake-up >= 1 ms late) longer than this is
+                                  # an rt_overrun fault on a hardware backend (keep it at or
+                                  # below the device's own watchdog); the simulated plant waits
+                                  # for the loop, so there a stall is only counted. 1e-3..1
   late_policy: catch_up           # catch_up (plant time exact) | skip (one longer step)
 
 actuators:

@@ -66,7 +66,7 @@ TEST_P(ActuatorFault, SupplyLossLatchesTheSafeStateAtOnceAndResetStartsAfresh) {
   setpoint.setpoint.use_generator = true;
   setpoint.arrival_ns = static_cast<std::int64_t>(cycle_) * 100'000;
   setpoint.epoch = epoch_;
-  actuator_.setpoint_in.write(setpoint);
+  ASSERT_TRUE(actuator_.setpoint_in.try_push(setpoint));
   const TelemetrySample before = run(0.3);
   ASSERT_EQ(before.active_faults, 0u);
   ASSERT_NEAR(before.estimate.position_m, 0.055, 1e-4);
@@ -125,7 +125,7 @@ TEST_P(ActuatorFault, TheRtCycleAllocatesNothing) {
     setpoint.setpoint.position_m = 0.050 + 1e-5 * i;
     setpoint.arrival_ns = setpoint.setpoint.time_ns;
     setpoint.epoch = epoch_;
-    actuator_.setpoint_in.write(setpoint);
+    ASSERT_TRUE(actuator_.setpoint_in.try_push(setpoint));
     run(0.001);
   }
   motion::MotionSpec sweep;
@@ -166,7 +166,7 @@ TEST_P(ActuatorFault, RawSetpointStreamIsFollowed) {
     setpoint.setpoint.position_m = 0.052;
     setpoint.arrival_ns = static_cast<std::int64_t>(cycle_) * 100'000;
     setpoint.epoch = epoch_;
-    actuator_.setpoint_in.write(setpoint);
+    ASSERT_TRUE(actuator_.setpoint_in.try_push(setpoint));
     last = run(0.001);
   }
   EXPECT_NEAR(last.demand.position_m, 0.052, 1e-9);

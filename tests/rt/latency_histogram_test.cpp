@@ -34,7 +34,7 @@ TEST(LatencyHistogram, OverflowBinIsBoundedByTheMaximum) {
   for (int i = 0; i < 10; ++i) h.add(3'000'000);  // late wake-ups of several periods
   h.add(-500);                                    // early: bin 0
   EXPECT_EQ(h.bin(0), 1u);
-  EXPECT_EQ(h.bin(LatencyHistogram::kBinCount - 1), 10u);
+  EXPECT_EQ(h.overflow_count(), 10u);
   EXPECT_EQ(h.percentile(0.5), 11'000);
   EXPECT_EQ(h.percentile(0.999), 3'000'000);
   EXPECT_EQ(h.percentile(1.0), 3'000'000);
@@ -74,6 +74,44 @@ TEST(LatencyHistogram, WindowSinceAnEarlierCopyHoldsOnlyTheNewSamples) {
   EXPECT_EQ(window.max_ns(), 3'000);
   EXPECT_EQ(h.percentile(0.5), 50'000);
   EXPECT_EQ(h.since(h).count(), 0u);
+}
+
+// Issue 10 item 6: a window must describe its own samples, also beyond the linear range
+// (before the fix one open last bin made every later window report the all-time maximum).
+TEST(LatencyHistogram, WindowMaximumBeyondTheRangeIsTheWindowsNotTheAllTimeOne) {
+  LatencyHistogram h(1000);  // range 256 us
+  h.add(5'000'000);
+  const LatencyHistogram earlier = h;
+  h.add(500'000);
+  const LatencyHistogram window = h.since(earlier);
+  EXPECT_EQ(window.count(), 1u);
+  // Within one geometric bin (19%) above the window's true maximum, never below it.
+  EXPECT_GE(window.max_ns(), 500'000);
+  EXPECT_LE(window.max_ns(), 595'000);
+  EXPECT_GE(window.percentile(1.0), 500'000);
+  EXPECT_LE(window.percentile(1.0), 595'000);
+  EXPECT_EQ(h.max_ns(), 5'000'000);  // the all-time maximum stays
+}
+
+// Seeded random windows beyond the range: the window maximum lies in [true, true * 2^(1/4)].
+TEST(LatencyHistogram, WindowMaximumWithinOneOverflowBinOfTheTrueOne) {
+  const std::uint64_t seed = 7;
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<std::int64_t> dist(1'000, 20'000'000);
+  LatencyHistogram h(1000);
+  for (int w = 0; w < 200; ++w) {
+    const LatencyHistogram earlier = h;
+    std::int64_t truth = 0;
+    for (int i = 0; i < 5; ++i) {
+      const std::int64_t v = dist(rng);
+      truth = std::max(truth, v);
+      h.add(v);
+    }
+    const std::int64_t reported = h.since(earlier).max_ns();
+    EXPECT_GE(reported, truth) << "seed " << seed << " window " << w;
+    EXPECT_LE(static_cast<double>(reported), std::ceil(truth * std::exp2(0.25)) + 1)
+        << "seed " << seed << " window " << w;
+  }
 }
 
 }  // namespace

@@ -228,5 +228,35 @@ TEST(PeriodicLoop, CatchUpPolicyRunsBoundedBackToBackCalls) {
   EXPECT_EQ(periods_sum.load(), last_cycle.load() + 1);
 }
 
+// A callback that sleeps 6 periods once: the next wake-up is a stall (threshold 3 periods),
+// counted with its length, and its calls carry the latency.
+TEST(PeriodicLoop, CountsAStallAndPassesItsLatency) {
+  constexpr int kStallAt = 5;
+  LoopConfig config = quiet_config(kMs);
+  config.stall_threshold_ns = 3 * kMs;
+  std::atomic<std::int64_t> max_latency_seen{0};
+  std::atomic<int> calls{0};
+  PeriodicLoop loop(config, [&](const CycleInfo& info) {
+    if (info.latency_ns > max_latency_seen) max_latency_seen = info.latency_ns;
+    if (calls.fetch_add(1) + 1 == kStallAt) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(6));
+    }
+  });
+  loop.start();
+  while (calls.load() < kStallAt + 10) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  loop.stop();
+  const LoopStats stats = loop.stats();
+  EXPECT_GE(stats.stalls, 1u);
+  EXPECT_GE(stats.longest_stall_ns, 4 * kMs);
+  EXPECT_EQ(stats.longest_stall_ns, stats.max_latency_ns);
+  EXPECT_EQ(max_latency_seen.load(), stats.max_latency_ns);
+}
+
+TEST(PeriodicLoop, RejectsANonPositiveStallThreshold) {
+  LoopConfig config;
+  config.stall_threshold_ns = 0;
+  EXPECT_NE(config.validate().find("stall_threshold_ns = 0"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace isa::rt

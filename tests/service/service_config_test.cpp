@@ -53,6 +53,7 @@ TEST(ServiceConfig, SampleFileLoads) {
   EXPECT_EQ(c.rt.period_s, 100e-6);
   EXPECT_EQ(c.rt.telemetry_decimation, 10);
   EXPECT_EQ(c.rt.late_policy, LatePolicy::kCatchUp);
+  EXPECT_EQ(c.rt.max_stall_s, 0.01);
   ASSERT_EQ(c.actuators.size(), 1u);
   const ActuatorConfig& a = c.actuators[0];
   EXPECT_EQ(a.id, 1u);
@@ -82,6 +83,9 @@ TEST(ServiceConfig, OutOfRangeNamesKeyValueAndRange) {
   EXPECT_PROBLEM(edited("domain_id: 0", "domain_id: 233"),
                  "dds.domain_id = 233 is outside the allowed range [0, 232]");
   EXPECT_PROBLEM(edited("period_s: 100.0e-6", "period_s: 1.0"), "rt.period_s = 1 is outside");
+  EXPECT_PROBLEM(edited("max_stall_s: 0.01", "max_stall_s: 2"),
+                 "rt.max_stall_s = 2 is outside the allowed range [0.001, 1]");
+  EXPECT_PROBLEM(edited("  max_stall_s: 0.01", ""), "rt.max_stall_s is missing");
   EXPECT_PROBLEM(edited("setpoint_timeout_s: 0.05", "setpoint_timeout_s: 0"),
                  "supervision.setpoint_timeout_s = 0 is outside the allowed range [0.001, 10]");
 }

@@ -270,6 +270,7 @@ void RtOptions::describe(FieldVisitor& v) {
   v.integer("cpu", cpu, {-1.0, 1023.0});
   v.flag("lock_memory", lock_memory);
   v.integer("max_consecutive_late_cycles", max_consecutive_late_cycles, {0.0, 1e6});
+  v.number("max_stall_s", max_stall_s, {1e-3, 1.0});
 }
 
 void SoftLimits::describe(FieldVisitor& v) {

@@ -52,7 +52,8 @@ Actuator::Actuator(const service::ActuatorConfig& config, const service::RtOptio
       pipeline_(model_, pipeline_params(config)),
       monitor_(config.supervision, config.plant, rt.period_s),
       retract_spool_m_(
-          supervision::retract_spool_command_m(config.supervision, config.plant.valve)) {}
+          supervision::retract_spool_command_m(config.supervision, config.plant.valve)),
+      max_stall_ns_(std::llround(rt.max_stall_s * 1e9)) {}
 
 void Actuator::apply(const ActiveTuning& tuning) {
   selector_.select(tuning.controller);
@@ -81,14 +82,28 @@ void Actuator::enter(const ModeCommand& mode, const control::StateEstimate& esti
   }
 }
 
+void Actuator::catch_up_mode(std::uint64_t epoch, const control::StateEstimate& estimate) {
+  ModeCommand mode;
+  if (epoch > mode_.epoch && mode_in.read_new(mode) && mode.epoch != mode_.epoch)
+    enter(mode, estimate);
+}
+
+void Actuator::take_setpoints(const control::StateEstimate& estimate) {
+  SetpointCommand setpoint;
+  while (setpoint_in.try_pop(setpoint)) {
+    catch_up_mode(setpoint.epoch, estimate);
+    // The DDS side refuses setpoints while a motion runs (issue 10 item 3); what still gets
+    // here and is refused (the state changed in between) is counted, never dropped silently.
+    const bool current = setpoint.epoch == mode_.epoch && !fault_latched_;
+    if (!current || !pipeline_.push_setpoint(setpoint.setpoint, setpoint.arrival_ns))
+      ++rt_refused_setpoints_;
+  }
+}
+
 void Actuator::take_motion_requests(const control::StateEstimate& estimate) {
   MotionRequest request;
   while (motion_in.try_pop(request)) {
-    // The DDS side writes the mode before it queues a motion for it, but this side may read
-    // the mode mailbox just before the write and the queue just after: catch up first.
-    ModeCommand mode;
-    if (request.epoch > mode_.epoch && mode_in.read_new(mode) && mode.epoch != mode_.epoch)
-      enter(mode, estimate);
+    catch_up_mode(request.epoch, estimate);
     const bool current = request.epoch == mode_.epoch && !fault_latched_;
     if (!current || !pipeline_.start_motion(request.spec, request.tag)) {
       // The state changed between the DDS side's check and now.
@@ -134,7 +149,8 @@ void Actuator::latch_fault(service::FaultSet faults, const control::StateEstimat
   latched_faults_ |= faults;
   if (fault_latched_) return;
   fault_latched_ = true;
-  const std::string_view reason = monitor_.first_fault_reason();
+  const std::string_view reason =
+      monitor_.first_fault() != 0 ? monitor_.first_fault_reason() : loop_fault_reason_.view();
   const std::size_t n = std::min(reason.size(), fault_reason_.size() - 1);
   std::copy_n(reason.begin(), n, fault_reason_.begin());
   fault_reason_[n] = '\0';
@@ -168,20 +184,45 @@ double Actuator::safe_command(std::int64_t now_ns, const plant::SensorFrame& fra
   return 0.0;
 }
 
+service::FaultSet Actuator::stall_faults(const rt::CycleInfo& info) {
+  if (config_.backend == service::BackendKind::kSimulated || info.latency_ns <= max_stall_ns_)
+    return 0;
+  loop_fault_reason_.clear();
+  loop_fault_reason_ << "loop stalled " << static_cast<double>(info.latency_ns) * 1e-6
+                     << " ms > rt.max_stall_s " << static_cast<double>(max_stall_ns_) * 1e-6
+                     << " ms (hardware backend)";
+  return service::bit(service::Fault::kRtOverrun);
+}
+
+double Actuator::frame_dt(const plant::SensorFrame& frame) {
+  const double dt = frame.time_s - last_frame_time_s_;
+  const bool valid = last_frame_time_s_ >= 0.0 && std::isfinite(dt) && dt > 0.0;
+  last_frame_time_s_ = frame.time_s;
+  return valid ? dt : period_s_;
+}
+
 void Actuator::step(const rt::CycleInfo& info, service::FaultSet loop_faults,
                     TelemetrySample* telemetry) {
   const plant::SensorFrame frame = plant_.sensor_frame();  // a copy: advance() overwrites it
+  // Two clocks (issue 10 item 2): the loop's (the periods this call stands for: the demand
+  // and the controllers run that long) and the backend's (the time between the frames: what
+  // the estimator and the sensor checks judge). After a stall the frame in hand is the one
+  // from before it; judging it with the stalled wall time made a sensor look stale.
   const double dt = static_cast<double>(info.periods) * period_s_;
+  const double sensor_dt = frame_dt(frame);
   const std::int64_t now_ns = info.scheduled_ns;
-  const control::StateEstimate estimate = estimator_.step(frame, dt);
+  const control::StateEstimate estimate = estimator_.step(frame, sensor_dt);
+  if (loop_faults != 0 && monitor_.first_fault() == 0) {
+    loop_fault_reason_.clear();
+    loop_fault_reason_ << "late wake-ups in a row (rt.max_consecutive_late_cycles)";
+  }
+  loop_faults |= stall_faults(info);
 
   ModeCommand mode;
   if (mode_in.read_new(mode) && mode.epoch != mode_.epoch) enter(mode, estimate);
   ActiveTuning tuning;
   if (tuning_in.read_new(tuning)) apply(tuning);
-  SetpointCommand setpoint;
-  if (setpoint_in.read_new(setpoint) && setpoint.epoch == mode_.epoch && !fault_latched_)
-    pipeline_.push_setpoint(setpoint.setpoint, setpoint.arrival_ns);
+  take_setpoints(estimate);
   take_motion_requests(estimate);
 
   std::uint32_t limit_flags = 0;
@@ -198,7 +239,7 @@ void Actuator::step(const rt::CycleInfo& info, service::FaultSet loop_faults,
   }
   const service::FaultSet faults =
       monitor_.step(frame, estimate, pipeline_.output().demand, spool_command_m_,
-                    service::loop_closed(mode_.state) && !fault_latched_, dt) |
+                    service::loop_closed(mode_.state) && !fault_latched_, sensor_dt) |
       loop_faults;
   if (faults != 0) {
     latch_fault(faults, estimate);
@@ -224,7 +265,8 @@ void Actuator::step(const rt::CycleInfo& info, service::FaultSet loop_faults,
     telemetry->limit_flags = limit_flags;
     telemetry->active_faults = faults;
     const bool at_rest = !fault_latched_ && pipeline_.output().at_rest;
-    feedback_out.write(RtFeedback{mode_.epoch, at_rest, faults, latched_faults_, fault_reason_});
+    feedback_out.write(RtFeedback{mode_.epoch, at_rest, faults, latched_faults_, fault_reason_,
+                                  rt_refused_setpoints_});
   }
 }
 

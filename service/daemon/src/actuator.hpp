@@ -31,6 +31,7 @@
 #include "isa/service/service_config.hpp"
 #include "isa/service/state_machine.hpp"
 #include "isa/supervision/fault_monitor.hpp"
+#include "isa/supervision/reason_text.hpp"
 #include "isa/supervision/safe_action.hpp"
 #include "tuning.hpp"
 
@@ -43,7 +44,9 @@ struct ModeCommand {
   double stop_deceleration_m_s2 = 2.0;  // STOPPING: how hard to brake
 };
 
-// Non-RT -> RT: the newest validated setpoint, valid only in the ACTIVE epoch it was sent in.
+// Non-RT -> RT through a bounded queue (every one of a burst is carried, in order; the DDS side
+// counts what does not fit): a validated setpoint, valid only in the ACTIVE epoch it was sent
+// in.
 struct SetpointCommand {
   motion::TimedSetpoint setpoint;
   std::int64_t arrival_ns = 0;  // when the DDS side took it (service time base)
@@ -75,6 +78,9 @@ struct RtFeedback {
   service::FaultSet active_faults = 0;   // fault causes the RT monitor sees now
   service::FaultSet latched_faults = 0;  // every fault the RT side latched since the reset
   std::array<char, 96> fault_reason{};   // the first latched fault, for people
+  // Setpoints the RT side refused (a motion running, the epoch gone, the safe state), since
+  // start.
+  std::uint64_t rt_refused_setpoints = 0;
 };
 
 // RT -> non-RT through the telemetry ring: a plain struct (not the DDS type).
@@ -115,7 +121,10 @@ class Actuator {
   const control::NominalModel& model() const { return model_; }
 
   rt::LatestValue<ModeCommand> mode_in;
-  rt::LatestValue<SetpointCommand> setpoint_in;
+  // As many as the setpoint interpolator holds: a burst drained by the DDS side in one pass
+  // reaches the interpolator whole.
+  static constexpr std::size_t kSetpointQueue = 16;
+  rt::SpscRing<SetpointCommand, kSetpointQueue> setpoint_in;
   rt::LatestValue<ActiveTuning> tuning_in;  // validated: applied at the next cycle
   rt::SpscRing<MotionRequest, 16> motion_in;
   rt::SpscRing<MotionUpdate, 64> motion_out;
@@ -128,7 +137,17 @@ class Actuator {
   // One closed-loop period following the demand pipeline: the spool command.
   double close_loop(std::int64_t now_ns, const plant::SensorFrame& frame,
                     const control::StateEstimate& estimate, double dt, std::uint32_t& limit_flags);
+  // A request of a later epoch than the one running: the mode for it first (the DDS side
+  // writes the mode before it queues a request, but this side may read the mode mailbox
+  // just before the write and the queue just after).
+  void catch_up_mode(std::uint64_t epoch, const control::StateEstimate& estimate);
+  void take_setpoints(const control::StateEstimate& estimate);
   void take_motion_requests(const control::StateEstimate& estimate);
+  // The loop's own faults for this actuator's backend: a stall beyond rt.max_stall_s is an
+  // rt_overrun on a hardware backend (the device does not wait); the simulated plant waits.
+  service::FaultSet stall_faults(const rt::CycleInfo& info);
+  // The backend's time since the previous frame (the sensor checks' and estimator's dt).
+  double frame_dt(const plant::SensorFrame& frame);
   void publish_motion_events();
   // The first fault latches the safe state here, before the DDS side has seen it.
   void latch_fault(service::FaultSet faults, const control::StateEstimate& estimate);
@@ -155,6 +174,10 @@ class Actuator {
   service::FaultSet latched_faults_ = 0;
   std::array<char, 96> fault_reason_{};
   std::uint64_t telemetry_sequence_ = 0;
+  std::uint64_t rt_refused_setpoints_ = 0;
+  std::int64_t max_stall_ns_;
+  supervision::ReasonText loop_fault_reason_;  // a loop fault's reason (the monitor has none)
+  double last_frame_time_s_ = -1.0;            // < 0: no frame yet
 };
 
 }  // namespace isa::daemon

@@ -180,16 +180,26 @@ std::optional<std::string> ActuatorSupervisor::check_setpoint(const isa_v2_Setpo
     return "the actuator is " + std::string(service::to_string(machine_.state())) +
            ": setpoints are followed in ACTIVE";
   }
+  if (!pending_motions_.empty()) {
+    // The rule (issue 10 item 3): a motion command owns the demand until it ends; a setpoint
+    // meanwhile is refused here, so it neither arms the watchdog nor reaches the RT side.
+    const PendingMotion& m = pending_motions_.front();
+    return "a motion command (request " + std::to_string(m.request_id) + " of client " +
+           std::to_string(m.client_id) + ") runs: setpoints are refused until it ends";
+  }
   const std::int64_t now = monotonic_now_ns();
   if (sp.time_ns != 0 && std::llabs(sp.time_ns - now) > kSetpointTimeWindow_ns) {
     return "time_ns = " + std::to_string(sp.time_ns) + " is more than 10 s from the service's " +
            "clock (now " + std::to_string(now) + "); 0 means now";
   }
-  last_setpoint_ns_ = now;
-  watchdog_armed_ = true;
   const motion::TimedSetpoint timed{sp.time_ns,      sp.position_m,        sp.has_feed_forward,
                                     sp.velocity_m_s, sp.acceleration_m_s2, sp.use_generator};
-  actuator_.setpoint_in.write(SetpointCommand{timed, now, epoch_});
+  if (!actuator_.setpoint_in.try_push(SetpointCommand{timed, now, epoch_})) {
+    ++dropped_setpoints_;  // the RT side has not taken the last 16 yet: counted, in Status
+    return std::nullopt;
+  }
+  last_setpoint_ns_ = now;
+  watchdog_armed_ = true;
   return std::nullopt;
 }
 
@@ -288,6 +298,7 @@ std::vector<MotionReply> ActuatorSupervisor::take_motion_results() {
 void ActuatorSupervisor::poll() {
   collect_motion_updates();
   const RtFeedback& fb = actuator_.feedback_out.read();
+  rt_refused_setpoints_ = fb.rt_refused_setpoints;
   // A fault the RT side latched may be gone again by the time this runs (the feedback is a
   // 1 kHz latest value): its latched set tells, once it runs the current epoch (right after a
   // RESET its latched set is still the old one).
@@ -339,6 +350,8 @@ void ActuatorSupervisor::fill_status(isa_v2_Status& st) const {
   st.rejected_setpoints = rejected_setpoints_;
   st.last_rejected_setpoint_client_id = last_rejected_setpoint_client_;
   copy_text(st.last_setpoint_rejection, last_setpoint_rejection_);
+  st.rt_refused_setpoints = rt_refused_setpoints_;
+  st.dropped_setpoints = dropped_setpoints_;
   st.owner_client_id = gate_.owner();
   copy_text(st.owner_name, gate_.owner_name());
   st.controller_kind = static_cast<isa_v2_ControllerKind>(tuning_.controller);

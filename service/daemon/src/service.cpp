@@ -34,6 +34,11 @@ constexpr dds_duration_t kCommandPoll_ns = DDS_MSECS(5);
 constexpr std::int64_t kStatusPeriod_ns = 500'000'000;
 // SIGTERM/SIGINT: how long ACTIVE actuators get to decelerate to HOLD before DISABLE.
 constexpr std::int64_t kShutdownStop_ns = 2'000'000'000;
+// A wake-up this late is a loop stall (counted in Status; on a hardware backend an
+// rt_overrun beyond rt.max_stall_s): ten 10 kHz periods, far beyond the scheduling jitter of
+// a loaded host (late wake-ups of one or two periods are common there), and short enough to
+// count a stall that would cost the plant a full encoder period.
+constexpr std::int64_t kStallThreshold_ns = 1'000'000;
 
 rt::LatePolicy to_rt(service::LatePolicy policy) {
   return policy == service::LatePolicy::kSkip ? rt::LatePolicy::kSkip : rt::LatePolicy::kCatchUp;
@@ -51,6 +56,7 @@ rt::LoopConfig loop_config(const service::RtOptions& rt) {
   config.fifo_priority = rt.priority > 0 ? rt.priority : 1;
   config.lock_memory = rt.lock_memory;
   config.cpu = rt.cpu;
+  config.stall_threshold_ns = kStallThreshold_ns;
   return config;
 }
 
@@ -477,6 +483,10 @@ struct Service::Impl {
     out.execution_time_max_ns = execution.max_ns();
     out.late_cycles = now.late_wakeups;
     out.telemetry_drops = telemetry_drops.load(std::memory_order_relaxed);
+    out.wakeup_latency_max_all_time_ns = now.latency.max_ns();
+    out.execution_time_max_all_time_ns = now.execution.max_ns();
+    out.stalls = now.stalls;
+    out.longest_stall_ns = now.longest_stall_ns;
   }
 
   void publish_status(ActuatorSupervisor& s) {

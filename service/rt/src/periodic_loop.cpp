@@ -39,6 +39,9 @@ std::string LoopConfig::validate() const {
            ", allowed >= 0 (0: period_ns / 64)";
   }
   if (stats_every_wakeups == 0) return "stats_every_wakeups = 0, allowed >= 1";
+  if (stall_threshold_ns <= 0) {
+    return "stall_threshold_ns = " + std::to_string(stall_threshold_ns) + ", allowed > 0";
+  }
   if (max_catch_up_cycles > 1000) {
     return "max_catch_up_cycles = " + std::to_string(max_catch_up_cycles) + ", allowed [0, 1000]";
   }
@@ -139,6 +142,10 @@ void PeriodicLoop::run(std::int64_t start_ns) {
     local.skipped_slots += plan.skipped;
     local.max_latency_ns = std::max(local.max_latency_ns, plan.latency_ns);
     local.latency.add(plan.latency_ns);
+    if (plan.latency_ns >= config_.stall_threshold_ns) {
+      ++local.stalls;
+      local.longest_stall_ns = std::max(local.longest_stall_ns, plan.latency_ns);
+    }
 
     std::int64_t call_start_ns = now_ns;
     for (std::uint32_t i = 0; i < plan.calls; ++i) {
@@ -148,6 +155,7 @@ void PeriodicLoop::run(std::int64_t start_ns) {
       info.periods = i == 0 ? plan.first_periods : 1;
       info.catch_up = i > 0;
       info.late = plan.late;
+      info.latency_ns = plan.latency_ns;
       callback_(info);
       const std::int64_t call_end_ns = monotonic_now_ns();
       local.max_execution_ns = std::max(local.max_execution_ns, call_end_ns - call_start_ns);

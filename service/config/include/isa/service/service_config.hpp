@@ -60,6 +60,11 @@ struct RtOptions {
   int cpu = -1;                          // CPU to pin the RT thread to; -1: no pinning
   bool lock_memory = true;               // mlockall (warn and carry on where not permitted)
   int max_consecutive_late_cycles = 10;  // this many late wake-ups in a row: rt_overrun; 0: off
+  // A loop stall (a wake-up at least 1 ms late: the loop did not run) longer than this is an
+  // rt_overrun fault on a hardware backend, whose device does not wait for the loop; the
+  // simulated plant waits, so there a stall is only counted. Keep it at or below the device's
+  // own command watchdog (not in the reference material: 10 ms is ten of its 1 kHz frames).
+  double max_stall_s = 0.01;
   LatePolicy late_policy = LatePolicy::kCatchUp;
 
   void describe(config::FieldVisitor& visitor);  // the numbers and flags (not late_policy)

@@ -15,6 +15,12 @@
 //             on the newest due slot, so the time base is kept either way.
 // Either way the sum of CycleInfo::periods over all calls equals the newest slot index + 1.
 //
+// Stalls: a wake-up at least stall_threshold_ns late means the loop did not run for that
+// long (the thread was preempted or the process stopped) while the backend went on. Stalls
+// are counted, with the longest, in LoopStats; each call of the wake-up carries the wake-up's
+// latency in CycleInfo so the caller can judge a stall against its backend (the simulated
+// plant waits; a device does not).
+//
 // Start-up: the loop thread tries SCHED_FIFO (and, if asked, mlockall) and reports the
 // outcome in start()'s status; it carries on without them where they are not permitted.
 //
@@ -50,6 +56,8 @@ struct LoopConfig {
   // Execution-time histogram bins: a range of one period (longer calls: the open last bin).
   std::int64_t execution_bin_ns() const { return std::max<std::int64_t>(period_ns / 256, 1); }
   std::uint32_t stats_every_wakeups = 100;
+  // A wake-up at least this late is a stall (counted in LoopStats).
+  std::int64_t stall_threshold_ns = 1'000'000;
 
   // Empty if valid, else which field is wrong, its value and the allowed range.
   std::string validate() const;
@@ -62,6 +70,7 @@ struct CycleInfo {
   std::uint32_t periods = 1;      // periods since the previous call (1 on time)
   bool catch_up = false;          // a back-to-back call of a kCatchUp burst
   bool late = false;              // the wake-up was at least one period late
+  std::int64_t latency_ns = 0;    // the wake-up's latency (every call of a burst)
 };
 
 // Timing statistics, RT-written, copied out for the non-RT reader.
@@ -73,6 +82,8 @@ struct LoopStats {
   std::uint64_t catch_up_calls = 0;  // back-to-back calls of kCatchUp bursts
   std::int64_t max_latency_ns = 0;
   std::int64_t max_execution_ns = 0;  // one callback call
+  std::uint64_t stalls = 0;           // wake-ups at least stall_threshold_ns late
+  std::int64_t longest_stall_ns = 0;  // the latest of them
   LatencyHistogram latency{};         // wake-up latency of every wake-up
   LatencyHistogram execution{};       // execution time of every callback call
 };
