@@ -1,5 +1,6 @@
 # The daemon's DDS-free parts (command rights, tuning decisions).
 add_executable(isa_daemon_tests command_gate_test.cpp tuning_test.cpp actuator_fault_test.cpp
+  setpoint_queue_test.cpp
   ${PROJECT_SOURCE_DIR}/tests/control/allocation_counter.cpp)
 target_include_directories(isa_daemon_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/control)
 target_link_libraries(isa_daemon_tests PRIVATE isa_daemon GTest::gtest_main)

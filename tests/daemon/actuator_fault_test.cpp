@@ -4,26 +4,17 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <fstream>
-#include <regex>
-#include <sstream>
 
 #include "actuator.hpp"
 #include "allocation_counter.hpp"
 #include "isa/service/service_config.hpp"
+#include "sample_config.hpp"
 
 namespace isa::daemon {
 namespace {
 
 std::string sample_config(const std::string& safe_state) {
-  std::ifstream in(std::string(ISA_SOURCE_DIR) + "/service/config/isa-service.yaml");
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string yaml =
-      std::regex_replace(text.str(), std::regex("safe_state: hold"), "safe_state: " + safe_state);
-  return std::regex_replace(
-      yaml, std::regex("plant_parameters: default"),
-      "plant_parameters: " + std::string(ISA_SOURCE_DIR) + "/plant/config/isa-plant.yaml");
+  return testing::sample_config_text("safe_state: hold", "safe_state: " + safe_state);
 }
 
 class ActuatorFault : public ::testing::TestWithParam<const char*> {
