@@ -33,6 +33,9 @@ actuators:
     tuning:
       controller: sliding_mode    # sliding_mode | linear (switchable in DISABLED or HOLD)
       demand_source: constrained_trajectory  # raw | linear_filter | constrained_trajectory
+      lambda_max_rad_s: 314.1592653589793    # 2 pi 50 Hz: a tuning request beyond it needs
+                                             # allow_beyond_lambda_max (v2), then Status
+                                             # warns; interim, until a stability envelope
       smc:
         lambda_rad_s: 282.7433388230814      # 2 pi 45 Hz, the one tuning knob
         eta_m_s3: 500.0

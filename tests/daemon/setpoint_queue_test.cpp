@@ -32,7 +32,7 @@ class SetpointQueue : public ::testing::Test {
     for (int i = 0; i < cycles; ++i) {
       rt::CycleInfo info;
       info.cycle = ++cycle_;
-      info.scheduled_ns = rt::monotonic_now_ns();
+      info.scheduled_ns = (sim_ns_ += 100'000);
       TelemetrySample sample;
       actuator_.step(info, 0, &sample);
       last_ = sample;
@@ -76,6 +76,9 @@ class SetpointQueue : public ::testing::Test {
   ActuatorSupervisor supervisor_;
   TelemetrySample last_;
   std::uint64_t cycle_ = 0, request_ = 0, sequence_ = 0;
+  // The RT side's clock: simulated, from the service clock's now (the DDS side stamps
+  // arrivals with that clock).
+  std::int64_t sim_ns_ = rt::monotonic_now_ns();
 };
 
 // 20 timed points written before the RT side runs: the first 16 go through in order (the
@@ -83,16 +86,15 @@ class SetpointQueue : public ::testing::Test {
 TEST_F(SetpointQueue, ABurstBeyondTheQueueIsCarriedInOrderUpToSixteenAndTheRestCounted) {
   activate();
   const double start_m = last_.demand.position_m;
-  const std::int64_t t0 = rt::monotonic_now_ns() + 5'000'000;
+  const std::int64_t t0 = sim_ns_ + 5'000'000;
   for (int k = 0; k < 20; ++k) {
     EXPECT_FALSE(setpoint(start_m + 1e-4 * (k + 1), t0 + k * 1'000'000)) << k;
   }
   isa_v2_Status s = status();
   EXPECT_EQ(s.dropped_setpoints, 4u);
   EXPECT_EQ(s.rejected_setpoints, 0u);
-  // The RT side's clock is the wall clock here: run until past the 16th point's time.
   double max_demand_m = 0.0;
-  while (rt::monotonic_now_ns() < t0 + 20'000'000) {
+  while (sim_ns_ < t0 + 20'000'000) {
     step(1);
     max_demand_m = std::max(max_demand_m, last_.demand.position_m);
   }
@@ -159,7 +161,8 @@ TEST_P(StallFault, AStallBeyondMaxStallIsAnOverrunOnlyOnHardware) {
   const RtFeedback& fb = actuator.feedback_out.read();
   if (backend == "hardware") {
     EXPECT_EQ(fb.latched_faults, service::bit(service::Fault::kRtOverrun));
-    EXPECT_STREQ(fb.fault_reason.data(), "loop stalled 30 ms > rt.max_stall_s 10 ms (hardware backend)");
+    EXPECT_STREQ(fb.fault_reason.data(),
+                 "loop stalled 30 ms > rt.max_stall_s 10 ms (hardware backend)");
   } else {
     EXPECT_EQ(fb.latched_faults, 0u);
   }

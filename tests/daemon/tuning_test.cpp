@@ -11,6 +11,8 @@
 namespace isa::daemon {
 namespace {
 
+constexpr double kLambdaMax = 2.0 * 3.14159265358979323846 * 50.0;
+
 class Tuning : public ::testing::Test {
  protected:
   Tuning() : model_(plant::default_plant_params()) {
@@ -26,7 +28,8 @@ class Tuning : public ::testing::Test {
 TEST_F(Tuning, OutOfRangeGainsAreRejectedNamingTheField) {
   request_.has_smc = true;
   request_.smc = {2000.0, 500.0, 0.5, 0.32, isa_v2_INVERSION_PIECEWISE};
-  const TuningDecision d = decide_tuning(request_, current_, service::State::kActive, model_);
+  const TuningDecision d =
+      decide_tuning(request_, current_, service::State::kActive, model_, kLambdaMax);
   EXPECT_EQ(d.verdict.code, isa_v2_RESULT_REJECTED_INVALID);
   EXPECT_NE(d.verdict.reason.find("lambda_rad_s = 2000"), std::string::npos) << d.verdict.reason;
   EXPECT_NE(d.verdict.reason.find("gain_bound = 0.5"), std::string::npos) << d.verdict.reason;
@@ -36,12 +39,12 @@ TEST_F(Tuning, ControllerSwitchOnlyInDisabledOrHold) {
   request_.controller_kind = isa_v2_CONTROLLER_LINEAR;
   for (service::State s :
        {service::State::kActive, service::State::kStopping, service::State::kFault}) {
-    EXPECT_EQ(decide_tuning(request_, current_, s, model_).verdict.code,
+    EXPECT_EQ(decide_tuning(request_, current_, s, model_, kLambdaMax).verdict.code,
               isa_v2_RESULT_REJECTED_STATE)
         << service::to_string(s);
   }
   for (service::State s : {service::State::kDisabled, service::State::kHold}) {
-    const TuningDecision d = decide_tuning(request_, current_, s, model_);
+    const TuningDecision d = decide_tuning(request_, current_, s, model_, kLambdaMax);
     EXPECT_TRUE(d.verdict.accepted()) << d.verdict.reason;
     EXPECT_EQ(d.tuning.controller, control::ControllerKind::kLinear);
   }
@@ -51,7 +54,8 @@ TEST_F(Tuning, AcceptedLinearTuningCarriesItsDesignAndKeepsTheRest) {
   request_.has_linear = true;
   request_.linear = {0.5, 50.0 * M_PI / 180.0, false};
   request_.demand_source = isa_v2_DEMAND_LINEAR_FILTER;
-  const TuningDecision d = decide_tuning(request_, current_, service::State::kActive, model_);
+  const TuningDecision d =
+      decide_tuning(request_, current_, service::State::kActive, model_, kLambdaMax);
   ASSERT_TRUE(d.verdict.accepted()) << d.verdict.reason;
   const control::LinearDesign expected = control::design_linear_controller(model_, d.tuning.linear);
   EXPECT_EQ(d.tuning.linear_design.proportional_gain, expected.proportional_gain);
@@ -62,9 +66,34 @@ TEST_F(Tuning, AcceptedLinearTuningCarriesItsDesignAndKeepsTheRest) {
 
 TEST_F(Tuning, EnumerationsOutOfRangeAreRejected) {
   request_.demand_source = static_cast<isa_v2_DemandSource>(7);
-  const TuningDecision d = decide_tuning(request_, current_, service::State::kHold, model_);
+  const TuningDecision d =
+      decide_tuning(request_, current_, service::State::kHold, model_, kLambdaMax);
   EXPECT_EQ(d.verdict.code, isa_v2_RESULT_REJECTED_INVALID);
   EXPECT_NE(d.verdict.reason.find("demand_source = 7"), std::string::npos) << d.verdict.reason;
+}
+
+// Issue 10 item 21: lambda beyond lambda_max needs the override, then warns; at the limit
+// and below it needs nothing.
+TEST_F(Tuning, LambdaBeyondLambdaMaxNeedsTheOverrideAndWarns) {
+  request_.has_smc = true;
+  to_idl(current_.smc, request_.smc);
+  request_.smc.lambda_rad_s = 2.0 * 3.14159265358979323846 * 150.0;
+  TuningDecision d = decide_tuning(request_, current_, service::State::kActive, model_, kLambdaMax);
+  EXPECT_EQ(d.verdict.code, isa_v2_RESULT_REJECTED_INVALID);
+  EXPECT_EQ(d.verdict.reason,
+            "smc.lambda_rad_s = 942.4777960769379 (2 pi 150 Hz) is beyond lambda_max_rad_s = "
+            "314.1592653589793 (2 pi 50 Hz): set allow_beyond_lambda_max to stage it anyway");
+  request_.allow_beyond_lambda_max = true;
+  d = decide_tuning(request_, current_, service::State::kActive, model_, kLambdaMax);
+  EXPECT_EQ(d.verdict.code, isa_v2_RESULT_ACCEPTED) << d.verdict.reason;
+  EXPECT_NE(d.verdict.reason.find("warning: smc.lambda_rad_s = 942.4"), std::string::npos);
+  EXPECT_NE(tuning_warning(d.tuning, kLambdaMax), "");
+  request_.allow_beyond_lambda_max = false;
+  request_.smc.lambda_rad_s = kLambdaMax;
+  d = decide_tuning(request_, current_, service::State::kActive, model_, kLambdaMax);
+  EXPECT_EQ(d.verdict.code, isa_v2_RESULT_ACCEPTED) << d.verdict.reason;
+  EXPECT_EQ(d.verdict.reason, "tuning staged");
+  EXPECT_EQ(tuning_warning(d.tuning, kLambdaMax), "");
 }
 
 }  // namespace

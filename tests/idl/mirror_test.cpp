@@ -51,7 +51,9 @@ static_assert(bit(Fault::kEstimatorDiverged) == isa_v1_FAULT_ESTIMATOR_DIVERGED)
 static_assert(bit(Fault::kControllerOutput) == isa_v1_FAULT_CONTROLLER_OUTPUT);
 static_assert(bit(Fault::kBackendLink) == isa_v1_FAULT_BACKEND_LINK);
 static_assert(bit(Fault::kRtOverrun) == isa_v1_FAULT_RT_OVERRUN);
-static_assert(service::kAllFaults == (isa_v1_FAULT_RT_OVERRUN << 1) - 1);
+// v1 has no bit beyond rt_overrun; every v1 bit is a service fault of the same value.
+static_assert((service::kAllFaults & ((isa_v1_FAULT_RT_OVERRUN << 1) - 1)) ==
+              (isa_v1_FAULT_RT_OVERRUN << 1) - 1);
 
 static_assert(bit(LimitFlag::kSpoolSaturated) == isa_v1_LIMIT_SPOOL_SATURATED);
 static_assert(bit(LimitFlag::kSoftStroke) == isa_v1_LIMIT_SOFT_STROKE);
@@ -101,7 +103,8 @@ static_assert(bit(Fault::kEstimatorDiverged) == isa_v2_FAULT_ESTIMATOR_DIVERGED)
 static_assert(bit(Fault::kControllerOutput) == isa_v2_FAULT_CONTROLLER_OUTPUT);
 static_assert(bit(Fault::kBackendLink) == isa_v2_FAULT_BACKEND_LINK);
 static_assert(bit(Fault::kRtOverrun) == isa_v2_FAULT_RT_OVERRUN);
-static_assert(service::kAllFaults == (isa_v2_FAULT_RT_OVERRUN << 1) - 1);
+static_assert(bit(Fault::kSustainedOscillation) == isa_v2_FAULT_SUSTAINED_OSCILLATION);
+static_assert(service::kAllFaults == (isa_v2_FAULT_SUSTAINED_OSCILLATION << 1) - 1);
 
 static_assert(bit(LimitFlag::kSpoolSaturated) == isa_v2_LIMIT_SPOOL_SATURATED);
 static_assert(bit(LimitFlag::kSoftStroke) == isa_v2_LIMIT_SOFT_STROKE);

@@ -9,7 +9,8 @@ add_executable(isa_service_process_tests
   two_actuators_test.cpp
   v1_interface_test.cpp
   stall_test.cpp
-  setpoint_rules_test.cpp)
+  setpoint_rules_test.cpp
+  oscillation_test.cpp)
 target_link_libraries(isa_service_process_tests PRIVATE isa_idl_test_support GTest::gtest_main)
 target_compile_definitions(isa_service_process_tests PRIVATE
   ISA_SERVICE_EXE="$<TARGET_FILE:isa-service>"

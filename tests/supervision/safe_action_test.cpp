@@ -26,7 +26,7 @@ constexpr FaultCase kFaults[] = {
     {Fault::kForceSensor, false},      {Fault::kPressureSensor, false},
     {Fault::kHardStrokeLimit, false},  {Fault::kEstimatorDiverged, false},
     {Fault::kControllerOutput, false}, {Fault::kBackendLink, false},
-    {Fault::kRtOverrun, false},
+    {Fault::kRtOverrun, false},        {Fault::kSustainedOscillation, false},
 };
 static_assert(std::size(kFaults) == static_cast<std::size_t>(service::kFaultCount),
               "every fault class");

@@ -5,8 +5,10 @@
 // exactly their bit, in their configured time.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
+#include <iostream>
 #include <numbers>
 #include <string>
 
@@ -40,11 +42,12 @@ struct Injection {
 
 class SupervisedLoop {
  public:
-  SupervisedLoop(const plant::PlantParams& params, double start_m)
+  SupervisedLoop(const plant::PlantParams& params, double start_m,
+                 const control::SmcTuning& tuning = {})
       : plant_(params, start_m),
         model_(plant::default_plant_params()),
         estimator_(model_, control::StateEstimator::Params{}),
-        smc_(model_, control::SmcTuning{}),
+        smc_(model_, tuning),
         shaper_(model_, control::DemandShaper::Params{},
                 control::DemandSource::kConstrainedTrajectory),
         monitor_(service::Supervision{}, params, plant_.control_period_s()) {
@@ -79,27 +82,87 @@ class SupervisedLoop {
   FaultMonitor monitor_;
 };
 
-// Hold at 50 mm for 60 s, then steps of 10..50 mm every 0.5 s: the faults seen (0: none).
-FaultSet hold_and_step(bool noise, std::string& reason) {
+// The oscillation check's largest window figures over a run, for the margins.
+struct OscillationMargin {
+  double saturated_fraction = 0.0;
+  double hit_rate_Hz = 0.0;
+
+  double hit_rate_while_saturated_Hz = 0.0;  // both parts of the trip condition at once
+
+  void update(const FaultMonitor& monitor) {
+    const OscillationCheck& c = monitor.oscillation();
+    saturated_fraction = std::max(saturated_fraction, c.saturated_fraction());
+    hit_rate_Hz = std::max(hit_rate_Hz, c.hit_rate_Hz());
+    if (c.saturated_fraction() >= OscillationCheck::kMinSaturatedFraction)
+      hit_rate_while_saturated_Hz = std::max(hit_rate_while_saturated_Hz, c.hit_rate_Hz());
+  }
+};
+
+// Hold at 50 mm for 60 s, then steps of 10..50 mm every 0.5 s, then a 0.5 mm sweep 5-80 Hz
+// (the demand through the shaper, the frequency rising linearly over 4 s) and a 2 mm 5 Hz
+// sine: the faults seen (0: none).
+FaultSet hold_step_sweep_sine(bool noise, std::string& reason, OscillationMargin& margin) {
   SupervisedLoop loop(shipped_plant(noise), 0.05);
   FaultSet seen = 0;
-  while (loop.time_s() < 60.0) seen |= loop.step(0.05);
+  auto run = [&](double target) {
+    seen |= loop.step(target);
+    margin.update(loop.monitor());
+  };
+  while (loop.time_s() < 60.0) run(0.05);
   for (const double target : {0.06, 0.03, 0.08, 0.07, 0.02, 0.05}) {
     const double until = loop.time_s() + 0.5;
-    while (loop.time_s() < until) seen |= loop.step(target);
+    while (loop.time_s() < until) run(target);
+  }
+  constexpr double kSweep_s = 4.0, kF0 = 5.0, kF1 = 80.0;
+  const double sweep_start = loop.time_s();
+  while (loop.time_s() < sweep_start + kSweep_s) {
+    const double t = loop.time_s() - sweep_start;
+    const double phase = 2.0 * std::numbers::pi * (kF0 * t + 0.5 * (kF1 - kF0) / kSweep_s * t * t);
+    run(0.05 + 0.0005 * std::sin(phase));
+  }
+  const double sine_start = loop.time_s();
+  while (loop.time_s() < sine_start + 2.0) {
+    run(0.05 + 0.002 * std::sin(2.0 * std::numbers::pi * 5.0 * (loop.time_s() - sine_start)));
   }
   reason = std::string(loop.monitor().first_fault_reason());
   return seen;
 }
 
-TEST(SupervisedLoop, Holding60sAndSteppingWithTable4NoiseRaisesNoFault) {
+FaultSet hold_and_step(bool noise, std::string& reason) {
+  OscillationMargin margin;
+  const FaultSet seen = hold_step_sweep_sine(noise, reason, margin);
+  std::cout << "  oscillation check: largest saturated fraction " << margin.saturated_fraction
+            << " (trips at " << OscillationCheck::kMinSaturatedFraction
+            << "), largest end hit rate " << margin.hit_rate_Hz << " /s, while saturated "
+            << margin.hit_rate_while_saturated_Hz << " /s (trips at "
+            << OscillationCheck::kMinHitRate_Hz << ")\n";
+  return seen;
+}
+
+TEST(SupervisedLoop, Holding60sSteppingSweepingAndSineWithTable4NoiseRaisesNoFault) {
   std::string reason;
   EXPECT_EQ(hold_and_step(true, reason), 0u) << reason;
 }
 
-TEST(SupervisedLoop, Holding60sAndSteppingWithoutNoiseAsShippedRaisesNoFault) {
+TEST(SupervisedLoop, Holding60sSteppingSweepingAndSineWithoutNoiseAsShippedRaisesNoFault) {
   std::string reason;
   EXPECT_EQ(hold_and_step(false, reason), 0u) << reason;
+}
+
+// Issue 10 item 21: lambda 2 pi 150 rad/s chatters; the sustained-oscillation fault trips
+// (and nothing else first) within 0.3 s of holding still.
+TEST(SupervisedLoop, ChatteringAtLambda2Pi150TripsTheOscillationFault) {
+  control::SmcTuning chattering;
+  chattering.lambda_rad_s = 2.0 * std::numbers::pi * 150.0;
+  SupervisedLoop loop(shipped_plant(false), 0.05, chattering);
+  FaultSet faults = 0;
+  while (faults == 0 && loop.time_s() < 2.0) {
+    faults = loop.step(0.05);
+  }
+  EXPECT_EQ(faults, bit(Fault::kSustainedOscillation)) << loop.monitor().first_fault_reason();
+  EXPECT_LT(loop.time_s(), 0.3);
+  std::cout << "  tripped after " << loop.time_s() * 1e3
+            << " ms: " << loop.monitor().first_fault_reason() << "\n";
 }
 
 // From 0.2 s at `start_m`, a 2 mm 5 Hz sine (the valve busy) or a hold; the injection starts

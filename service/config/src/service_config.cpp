@@ -156,6 +156,7 @@ void describe_actuator_numbers(ActuatorConfig& a, int& id, FieldVisitor& v) {
   section(v, "soft_limits", [&] { a.soft_limits.describe(v); });
   section(v, "supervision", [&] { a.supervision.describe(v); });
   section(v, "tuning", [&] {
+    v.number("lambda_max_rad_s", a.tuning.lambda_max_rad_s, {1e-3, 942.4777960769379});
     section(v, "smc", [&] { a.tuning.smc.describe(v); });
     section(v, "linear", [&] { a.tuning.linear.describe(v); });
   });

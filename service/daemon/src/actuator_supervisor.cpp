@@ -98,7 +98,8 @@ isa_v2_TuningResult ActuatorSupervisor::on_tuning(const isa_v2_TuningRequest& re
   r.request_id = request.request_id;
   Verdict verdict = gate_.admit(request.client_id, RequestTopic::kTuning, request.request_id);
   if (verdict.accepted()) {
-    TuningDecision decision = decide_tuning(request, tuning_, machine_.state(), actuator_.model());
+    TuningDecision decision = decide_tuning(request, tuning_, machine_.state(), actuator_.model(),
+                                            actuator_.config().tuning.lambda_max_rad_s);
     verdict = std::move(decision.verdict);
     if (verdict.accepted()) {
       tuning_ = decision.tuning;
@@ -358,6 +359,7 @@ void ActuatorSupervisor::fill_status(isa_v2_Status& st) const {
   st.demand_source = static_cast<isa_v2_DemandSource>(tuning_.demand_source);
   to_idl(tuning_.smc, st.smc);
   to_idl(tuning_.linear, st.linear);
+  copy_text(st.tuning_warning, tuning_warning(tuning_, c.tuning.lambda_max_rad_s));
   st.backend = static_cast<isa_v2_BackendKind>(c.backend);
   copy_text(st.service_version, ISA_VERSION);
   copy_text(st.git_revision, ISA_GIT_REVISION);

@@ -16,10 +16,23 @@ Verdict invalid(std::string reason) {
   return {isa_v2_RESULT_REJECTED_INVALID, std::move(reason)};
 }
 
+std::string hz(double rad_s) {
+  return config::format_number(rad_s / (2.0 * 3.14159265358979323846));
+}
+
 }  // namespace
 
+std::string tuning_warning(const ActiveTuning& tuning, double lambda_max_rad_s) {
+  if (tuning.smc.lambda_rad_s <= lambda_max_rad_s) return {};
+  return "smc.lambda_rad_s = " + config::format_number(tuning.smc.lambda_rad_s) + " (2 pi " +
+         hz(tuning.smc.lambda_rad_s) +
+         " Hz) is beyond lambda_max_rad_s = " + config::format_number(lambda_max_rad_s) +
+         " (2 pi " + hz(lambda_max_rad_s) + " Hz)";
+}
+
 TuningDecision decide_tuning(const isa_v2_TuningRequest& request, const ActiveTuning& current,
-                             service::State state, const control::NominalModel& model) {
+                             service::State state, const control::NominalModel& model,
+                             double lambda_max_rad_s) {
   TuningDecision decision{{}, current};
   ActiveTuning& next = decision.tuning;
   const auto kind = static_cast<unsigned>(request.controller_kind);
@@ -45,6 +58,11 @@ TuningDecision decide_tuning(const isa_v2_TuningRequest& request, const ActiveTu
       next.smc = {request.smc.lambda_rad_s, request.smc.eta_m_s3, request.smc.gain_bound,
                   request.smc.g_factor};
       config::validate_fields(next.smc, "smc");
+      if (next.smc.lambda_rad_s > lambda_max_rad_s && !request.allow_beyond_lambda_max) {
+        decision.verdict = invalid(tuning_warning(next, lambda_max_rad_s) +
+                                   ": set allow_beyond_lambda_max to stage it anyway");
+        return decision;
+      }
     }
     if (request.has_linear) {
       next.linear = {request.linear.damping_ratio, request.linear.phase_margin_rad,
@@ -55,7 +73,9 @@ TuningDecision decide_tuning(const isa_v2_TuningRequest& request, const ActiveTu
     decision.verdict = invalid(joined(error));
     return decision;
   }
-  decision.verdict.reason = "tuning staged";
+  const std::string warning = tuning_warning(next, lambda_max_rad_s);
+  decision.verdict.reason =
+      warning.empty() ? "tuning staged" : "tuning staged; warning: " + warning;
   return decision;
 }
 

@@ -37,9 +37,15 @@ struct TuningDecision {
   ActiveTuning tuning;  // the new tuning when accepted
 };
 
-// `current`: the tuning in force; `state`: the actuator's state now.
+// `current`: the tuning in force; `state`: the actuator's state now; `lambda_max_rad_s`: the
+// configured limit a lambda beyond needs request.allow_beyond_lambda_max for.
 TuningDecision decide_tuning(const isa_v2_TuningRequest& request, const ActiveTuning& current,
-                             service::State state, const control::NominalModel& model);
+                             service::State state, const control::NominalModel& model,
+                             double lambda_max_rad_s);
+
+// The warning while `tuning` goes beyond `lambda_max_rad_s` (Status.tuning_warning); empty
+// when it does not.
+std::string tuning_warning(const ActiveTuning& tuning, double lambda_max_rad_s);
 
 void to_idl(const control::SmcTuning& in, isa_v2_SmcTuning& out);
 void to_idl(const control::LinearTuning& in, isa_v2_LinearTuning& out);

@@ -245,6 +245,8 @@ std::string_view fault_name(Fault fault) {
       return "backend_link";
     case Fault::kRtOverrun:
       return "rt_overrun";
+    case Fault::kSustainedOscillation:
+      return "sustained_oscillation";
   }
   return "unknown";
 }

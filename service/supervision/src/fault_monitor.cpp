@@ -122,7 +122,8 @@ FaultMonitor::FaultMonitor(const service::Supervision& limits, const plant::Plan
     : limits_(validated(limits, period_s, plant)),
       period_s_(period_s),
       stroke_m_(plant.geometry.stroke_m),
-      checks_(make_checks(limits, plant)) {}
+      checks_(make_checks(limits, plant)),
+      oscillation_(plant.valve.spool_range_m) {}
 
 FaultSet FaultMonitor::step(const plant::SensorFrame& frame, const control::StateEstimate& estimate,
                             const control::Demand& demand, double spool_command_m, bool loop_closed,
@@ -163,6 +164,10 @@ FaultSet FaultMonitor::step(const plant::SensorFrame& frame, const control::Stat
     faults |= bit(Fault::kPositionSensor);
   }
 
+  if (oscillation_.step(following_error_m_, spool_command_m, loop_closed, dt)) {
+    faults |= bit(Fault::kSustainedOscillation);
+  }
+
   if (!finite(estimate)) faults |= bit(Fault::kEstimatorDiverged);
   if (!std::isfinite(spool_command_m)) faults |= bit(Fault::kControllerOutput);
   const double margin = limits_.hard_stroke_margin_m;
@@ -181,6 +186,7 @@ void FaultMonitor::reset() {
   following_.reset();
   supply_low_.reset();
   stale_.reset();
+  oscillation_.reset();
   have_sample_count_ = false;
   present_ = 0;
   first_fault_ = 0;

@@ -95,6 +95,12 @@ void FaultMonitor::record_first(FaultSet faults, const control::StateEstimate& e
     case Fault::kControllerOutput:
       r << "spool command not finite (" << spool_command_m << ")";
       break;
+    case Fault::kSustainedOscillation:
+      r << "sustained oscillation ~" << oscillation_.hit_rate_Hz() << " Hz, error "
+        << oscillation_.error_peak_m() * 1e3 << " mm, spool at its ends "
+        << oscillation_.saturated_fraction() * 100 << "% for " << oscillation_.held_s() * 1e3
+        << " ms";
+      break;
     default:
       r << "fault";
       break;

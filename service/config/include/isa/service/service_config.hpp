@@ -109,6 +109,11 @@ struct InitialTuning {
   control::DemandSource demand_source = control::DemandSource::kConstrainedTrajectory;
   control::SmcTuning smc;
   control::LinearTuning linear;
+  // Interim limit on the SMC's lambda (issue 10 item 21, until the model-based stability
+  // envelope): a tuning request beyond it is refused unless it sets allow_beyond_lambda_max,
+  // and Status.tuning_warning says so while such a lambda is in force. 2 pi 50 Hz: lambda
+  // 2 pi 150 chatters on the shipped plant (the valve's 200 Hz and its delay).
+  double lambda_max_rad_s = 2.0 * 3.14159265358979323846 * 50.0;
 };
 
 struct ActuatorConfig {

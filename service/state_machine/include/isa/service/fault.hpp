@@ -16,19 +16,20 @@ namespace isa::service {
 using FaultSet = std::uint32_t;
 
 enum class Fault : std::uint32_t {
-  kFollowingError = 1u << 0,      // |demand - position| beyond its limit for too long
-  kSupplyPressureLoss = 1u << 1,  // supply pressure below its minimum
-  kPositionSensor = 1u << 2,      // encoder stale or non-finite
-  kSpoolSensor = 1u << 3,         // spool Hall sensor implausible
-  kForceSensor = 1u << 4,         // load cell implausible
-  kPressureSensor = 1u << 5,      // a pressure channel implausible
-  kHardStrokeLimit = 1u << 6,     // position beyond the hard stroke limits
-  kEstimatorDiverged = 1u << 7,   // state estimate non-finite
-  kControllerOutput = 1u << 8,    // spool demand non-finite
-  kBackendLink = 1u << 9,         // backend frames lost
-  kRtOverrun = 1u << 10,          // too many late cycles in a row
+  kFollowingError = 1u << 0,         // |demand - position| beyond its limit for too long
+  kSupplyPressureLoss = 1u << 1,     // supply pressure below its minimum
+  kPositionSensor = 1u << 2,         // encoder stale or non-finite
+  kSpoolSensor = 1u << 3,            // spool Hall sensor implausible
+  kForceSensor = 1u << 4,            // load cell implausible
+  kPressureSensor = 1u << 5,         // a pressure channel implausible
+  kHardStrokeLimit = 1u << 6,        // position beyond the hard stroke limits
+  kEstimatorDiverged = 1u << 7,      // state estimate non-finite
+  kControllerOutput = 1u << 8,       // spool demand non-finite
+  kBackendLink = 1u << 9,            // backend frames lost
+  kRtOverrun = 1u << 10,             // too many late cycles in a row, or a stall on hardware
+  kSustainedOscillation = 1u << 11,  // the closed loop limit-cycles (spool end to end)
 };
-inline constexpr int kFaultCount = 11;
+inline constexpr int kFaultCount = 12;
 inline constexpr FaultSet kAllFaults = (1u << kFaultCount) - 1u;
 
 constexpr FaultSet bit(Fault fault) {

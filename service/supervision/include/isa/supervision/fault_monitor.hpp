@@ -19,6 +19,8 @@
 //    position_sample_count not advancing for position_stale_time_s (0: off);
 //  - estimator diverged: a non-finite position, velocity or acceleration estimate, at once;
 //  - controller output: a non-finite spool command, at once;
+//  - sustained oscillation (OscillationCheck, oscillation_check.hpp): the spool end to end
+//    while the tracking error reverses, held, only while the loop is closed;
 //  - hard stroke limit: the estimated position outside [0, stroke] by more than
 //    hard_stroke_margin_m, at once (the estimate is already filtered, and the project's
 //    estimator projects onto the stroke, so this guards a link's encoder or another estimator).
@@ -38,6 +40,7 @@
 #include "isa/service/fault.hpp"
 #include "isa/service/service_config.hpp"
 #include "isa/supervision/channel_check.hpp"
+#include "isa/supervision/oscillation_check.hpp"
 #include "isa/supervision/persistence_timer.hpp"
 #include "isa/supervision/reason_text.hpp"
 
@@ -85,6 +88,9 @@ class FaultMonitor {
   service::FaultSet first_fault() const { return first_fault_; }
   std::string_view first_fault_reason() const { return first_reason_.view(); }
 
+  // The sustained-oscillation check, for its margins.
+  const OscillationCheck& oscillation() const { return oscillation_; }
+
   // The problem each sensor channel had in the last step().
   ChannelProblem channel_problem(Channel channel) const {
     return problems_[static_cast<int>(channel)];
@@ -103,6 +109,7 @@ class FaultMonitor {
   PersistenceTimer following_;
   PersistenceTimer supply_low_;
   PersistenceTimer stale_;
+  OscillationCheck oscillation_;
   double following_error_m_ = 0.0;
   double supply_Pa_ = 0.0;
   std::uint32_t last_sample_count_ = 0;

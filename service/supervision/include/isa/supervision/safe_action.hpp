@@ -17,14 +17,15 @@ enum class SafeAction : int {
 // Faults after which the position loop cannot be trusted to hold: a sensor it reads (the
 // encoder; the spool; the load cell, which drives the estimator; the pressures, which the SMC
 // inverts its gain with), the estimator, the controller, a position beyond the stroke (the
-// position itself is suspect), lost backend frames (no sensors) and RT overruns (no loop).
+// position itself is suspect), lost backend frames (no sensors), RT overruns (no loop) and a
+// sustained oscillation (the loop itself limit-cycles: holding with it would go on chattering).
 inline constexpr service::FaultSet kLoopUnusableFaults =
     service::bit(service::Fault::kPositionSensor) | service::bit(service::Fault::kSpoolSensor) |
     service::bit(service::Fault::kForceSensor) | service::bit(service::Fault::kPressureSensor) |
     service::bit(service::Fault::kHardStrokeLimit) |
     service::bit(service::Fault::kEstimatorDiverged) |
     service::bit(service::Fault::kControllerOutput) | service::bit(service::Fault::kBackendLink) |
-    service::bit(service::Fault::kRtOverrun);
+    service::bit(service::Fault::kRtOverrun) | service::bit(service::Fault::kSustainedOscillation);
 
 // hold -> kHoldPosition, or kNullSpool if `faults` has one of kLoopUnusableFaults; null and
 // retract as configured (retract is open loop: it needs no sensor).
