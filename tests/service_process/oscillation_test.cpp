@@ -38,6 +38,15 @@ TEST_F(ServiceProcess, LambdaBeyondLambdaMaxNeedsTheOverrideAndItsChatterTripsTh
   const std::int64_t staged_ns = monotonic_ns();
   ASSERT_TRUE(r);
   ASSERT_EQ(r->code, isa_v2_RESULT_ACCEPTED) << r->reason;
+  // A 1 mm move excites the loop (holding still it chatters too, in every run seen but one
+  // under a full parallel ctest, where it may have stayed quiet).
+  const auto t = client.fresh_telemetry(2s);
+  ASSERT_TRUE(t);
+  isa_v2_MotionCommand move{};
+  move.kind = isa_v2_MOTION_MOVE_TO;
+  move.target_position_m = t->piston_position_m + 0.001;
+  const auto moved = client.motion(move, false);
+  ASSERT_TRUE(moved);
 
   const auto fault =
       client.wait_status(5s, [](const isa_v2_Status& s) { return s.state == isa_v2_STATE_FAULT; });
