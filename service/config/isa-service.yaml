@@ -17,6 +17,10 @@ rt:
                                   # Off here: with catch_up the simulated plant keeps exact time, so
                                   # a loaded host delays the loop but does not harm the control.
                                   # A hardware backend wants it on (e.g. 10).
+  max_stall_s: 0.01               # a loop stall (a wake-up >= 1 ms late) longer than this is
+                                  # an rt_overrun fault on a hardware backend (keep it at or
+                                  # below the device's own watchdog); the simulated plant waits
+                                  # for the loop, so there a stall is only counted. 1e-3..1
   late_policy: catch_up           # catch_up (plant time exact) | skip (one longer step)
 
 actuators:
@@ -29,6 +33,9 @@ actuators:
     tuning:
       controller: sliding_mode    # sliding_mode | linear (switchable in DISABLED or HOLD)
       demand_source: constrained_trajectory  # raw | linear_filter | constrained_trajectory
+      lambda_max_rad_s: 314.1592653589793    # 2 pi 50 Hz: a tuning request beyond it needs
+                                             # allow_beyond_lambda_max (v2), then Status
+                                             # warns; interim, until a stability envelope
       smc:
         lambda_rad_s: 282.7433388230814      # 2 pi 45 Hz, the one tuning knob
         eta_m_s3: 500.0

@@ -4,26 +4,17 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <fstream>
-#include <regex>
-#include <sstream>
 
 #include "actuator.hpp"
 #include "allocation_counter.hpp"
 #include "isa/service/service_config.hpp"
+#include "sample_config.hpp"
 
 namespace isa::daemon {
 namespace {
 
 std::string sample_config(const std::string& safe_state) {
-  std::ifstream in(std::string(ISA_SOURCE_DIR) + "/service/config/isa-service.yaml");
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string yaml =
-      std::regex_replace(text.str(), std::regex("safe_state: hold"), "safe_state: " + safe_state);
-  return std::regex_replace(
-      yaml, std::regex("plant_parameters: default"),
-      "plant_parameters: " + std::string(ISA_SOURCE_DIR) + "/plant/config/isa-plant.yaml");
+  return testing::sample_config_text("safe_state: hold", "safe_state: " + safe_state);
 }
 
 class ActuatorFault : public ::testing::TestWithParam<const char*> {
@@ -66,7 +57,7 @@ TEST_P(ActuatorFault, SupplyLossLatchesTheSafeStateAtOnceAndResetStartsAfresh) {
   setpoint.setpoint.use_generator = true;
   setpoint.arrival_ns = static_cast<std::int64_t>(cycle_) * 100'000;
   setpoint.epoch = epoch_;
-  actuator_.setpoint_in.write(setpoint);
+  ASSERT_TRUE(actuator_.setpoint_in.try_push(setpoint));
   const TelemetrySample before = run(0.3);
   ASSERT_EQ(before.active_faults, 0u);
   ASSERT_NEAR(before.estimate.position_m, 0.055, 1e-4);
@@ -125,7 +116,7 @@ TEST_P(ActuatorFault, TheRtCycleAllocatesNothing) {
     setpoint.setpoint.position_m = 0.050 + 1e-5 * i;
     setpoint.arrival_ns = setpoint.setpoint.time_ns;
     setpoint.epoch = epoch_;
-    actuator_.setpoint_in.write(setpoint);
+    ASSERT_TRUE(actuator_.setpoint_in.try_push(setpoint));
     run(0.001);
   }
   motion::MotionSpec sweep;
@@ -166,7 +157,7 @@ TEST_P(ActuatorFault, RawSetpointStreamIsFollowed) {
     setpoint.setpoint.position_m = 0.052;
     setpoint.arrival_ns = static_cast<std::int64_t>(cycle_) * 100'000;
     setpoint.epoch = epoch_;
-    actuator_.setpoint_in.write(setpoint);
+    ASSERT_TRUE(actuator_.setpoint_in.try_push(setpoint));
     last = run(0.001);
   }
   EXPECT_NEAR(last.demand.position_m, 0.052, 1e-9);

@@ -10,7 +10,10 @@ add_executable(isa_service_process_tests
   v1_interface_test.cpp
   id_conflict_test.cpp
   all_stop_test.cpp
-  wake_up_test.cpp)
+  wake_up_test.cpp
+  stall_test.cpp
+  setpoint_rules_test.cpp
+  oscillation_test.cpp)
 target_link_libraries(isa_service_process_tests PRIVATE isa_idl_test_support GTest::gtest_main)
 target_compile_definitions(isa_service_process_tests PRIVATE
   ISA_SERVICE_EXE="$<TARGET_FILE:isa-service>"

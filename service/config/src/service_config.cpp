@@ -86,6 +86,7 @@ void describe_actuator(ActuatorConfig& a, int& id, std::string& plant_parameters
   section(v, "tuning", [&] {
     v.word("controller", kControllerWords, a.tuning.controller);
     v.word("demand_source", kDemandSourceWords, a.tuning.demand_source);
+    v.number("lambda_max_rad_s", a.tuning.lambda_max_rad_s, {1e-3, 942.4777960769379});
     section(v, "smc", [&] {
       a.tuning.smc.describe(v);
       v.word("inversion", kInversionWords, a.tuning.smc.inversion);
@@ -201,6 +202,7 @@ void RtOptions::describe(FieldVisitor& v) {
   v.flag("lock_memory", lock_memory);
   v.integer("max_consecutive_late_cycles", max_consecutive_late_cycles, {0.0, 1e6});
   v.word("late_policy", kLatePolicyWords, late_policy);
+  v.number("max_stall_s", max_stall_s, {1e-3, 1.0});
 }
 
 void SoftLimits::describe(FieldVisitor& v) {
