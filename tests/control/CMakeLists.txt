@@ -11,6 +11,7 @@ add_executable(isa_control_tests
   linear_controller_test.cpp
   linear_demand_filter_test.cpp
   trajectory_generator_test.cpp
+  time_optimal_move.cpp
   demand_shaper_test.cpp
   controller_selector_test.cpp
   linear_loop.cpp)

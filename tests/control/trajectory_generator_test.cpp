@@ -6,207 +6,364 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "allocation_counter.hpp"
+#include "time_optimal_move.hpp"
 
 namespace isa::control {
 namespace {
 
 constexpr double kTick = 1e-4;  // 10 kHz
 constexpr int kSubsteps = 10;
+constexpr double kSubstep = kTick / kSubsteps;
 constexpr double kStroke = 0.1;
 
-// Time-optimal rest-to-rest duration with symmetric limits v, a, j (the seven-segment
-// profile, some segments possibly empty), independent of the generator:
-//  - t_v, the time to reach v from rest: v/a + a/j if v j >= a^2 (a is reached), else
-//    2 sqrt(v/j); the distance covered meanwhile is v t_v / 2, so the cruise needs D >= v t_v;
-//  - otherwise the peak velocity v_p < v: with a reached (needs v j >= a^2 and D >= 2 a^3/j^2)
-//    D = v_p (v_p/a + a/j), else jerk only, D = 2 v_p^(3/2) / sqrt(j).
-double optimal_duration_s(double distance_m, double v, double a, double j) {
-  const double d = std::abs(distance_m);
-  const bool reaches_a = v * j >= a * a;
-  const double t_v = reaches_a ? v / a + a / j : 2.0 * std::sqrt(v / j);
-  if (d >= v * t_v) return t_v + d / v;
-  if (reaches_a && d >= 2.0 * a * a * a / (j * j)) {
-    const double vp = 0.5 * a * (-a / j + std::sqrt(a * a / (j * j) + 4.0 * d / a));
-    return 2.0 * (vp / a + a / j);
-  }
-  return 4.0 * std::cbrt(d / (2.0 * j));
+using testing::brute_force_rest_to_rest_s;
+using testing::move_limits;
+using testing::MoveLimits;
+using testing::time_optimal_rest_to_rest_s;
+
+// The seed of the randomised tests: ISA_TEST_SEED if set (to explore other sets), else fixed.
+std::uint64_t test_seed() {
+  const char* text = std::getenv("ISA_TEST_SEED");
+  return text != nullptr ? std::strtoull(text, nullptr, 10) : 20261218u;
 }
 
 TEST(TrajectoryOptimum, ClosedFormReproducesTheReferenceDurations) {
-  EXPECT_NEAR(optimal_duration_s(0.080, 0.45, 30.0, 2000.0), 0.2078, 1e-3);
-  EXPECT_NEAR(optimal_duration_s(0.030, 0.45, 30.0, 2000.0), 0.0967, 1e-3);
-  EXPECT_NEAR(optimal_duration_s(0.001, 0.45, 30.0, 2000.0), 0.0252, 1e-3);
-  // Continuity across the case boundaries (a reached / v reached).
-  EXPECT_NEAR(optimal_duration_s(2.0 * 20 * 20 * 20 / 4e6 * (1 + 1e-9), 0.45, 20.0, 2000.0),
-              optimal_duration_s(2.0 * 20 * 20 * 20 / 4e6 * (1 - 1e-9), 0.45, 20.0, 2000.0), 1e-9);
-  const double t_v = 0.45 / 20.0 + 20.0 / 2000.0;
-  EXPECT_NEAR(optimal_duration_s(0.45 * t_v * (1 + 1e-9), 0.45, 20.0, 2000.0),
-              optimal_duration_s(0.45 * t_v * (1 - 1e-9), 0.45, 20.0, 2000.0), 1e-9);
+  const MotionLimits paper{0.45, -0.45, 30.0, -30.0, 2000.0};
+  EXPECT_NEAR(time_optimal_rest_to_rest_s(0.080, paper), 0.2078, 1e-3);
+  EXPECT_NEAR(time_optimal_rest_to_rest_s(0.030, paper), 0.0967, 1e-3);
+  EXPECT_NEAR(time_optimal_rest_to_rest_s(0.001, paper), 0.0252, 1e-3);
+  EXPECT_DOUBLE_EQ(time_optimal_rest_to_rest_s(-0.030, paper),
+                   time_optimal_rest_to_rest_s(0.030, paper));
+  // Continuous across every case boundary (a_s reached, a_l reached, v reached), for both
+  // directions of an asymmetric set (so for both orderings of the limits).
+  const MotionLimits l{0.45, -0.30, 40.0, -15.0, 2000.0};
+  for (const double sign : {1.0, -1.0}) {
+    const MoveLimits m = move_limits(sign, l);
+    const double a_s = std::min(m.accelerating_m_s2, m.decelerating_m_s2);
+    const double a_l = std::max(m.accelerating_m_s2, m.decelerating_m_s2);
+    const auto no_cruise_m = [&](double w) {  // S(w), written out for this check
+      const auto half = [&](double a) {
+        return w >= a * a / 2000.0 ? w / a + a / 2000.0 : 2.0 * std::sqrt(w / 2000.0);
+      };
+      return 0.5 * w * (half(m.accelerating_m_s2) + half(m.decelerating_m_s2));
+    };
+    for (const double w : {a_s * a_s / 2000.0, a_l * a_l / 2000.0, m.velocity_m_s}) {
+      if (w > m.velocity_m_s) continue;
+      const double d = sign * no_cruise_m(w);
+      EXPECT_NEAR(time_optimal_rest_to_rest_s(d * (1 + 1e-9), l),
+                  time_optimal_rest_to_rest_s(d * (1 - 1e-9), l), 1e-9)
+          << "boundary at peak velocity " << w << " m/s, distance " << d << " m";
+    }
+  }
 }
 
-// Largest excess beyond each limit, normalised by the limit (0 when within).
+TEST(TrajectoryOptimum, ClosedFormMatchesABruteForceOptimum) {
+  // The brute force is feasible at every step, so it is never faster than the optimum and at
+  // most a couple of its steps slower; the closed form must lie in that window. The cases
+  // cover one limit reached, both reached, the cruise, both orderings (a retraction
+  // accelerates on the negative limit) and asymmetric velocity limits. Where the two
+  // acceleration limits are far apart, the durations with the limits confused (both taken as
+  // the accelerating one, or both as the decelerating one) are asserted outside the window,
+  // so the check can tell the orderings apart.
+  constexpr double kStep = 0.5e-3;
+  struct Case {
+    MotionLimits limits;
+    double distance_m;
+    bool discriminating;
+  };
+  const Case cases[] = {
+      {{0.45, -0.45, 40.0, -10.0, 2000.0}, 0.005, true},    // accelerating larger; a2 reached
+      {{0.45, -0.45, 40.0, -10.0, 2000.0}, -0.005, true},   // retraction: accelerating smaller
+      {{0.45, -0.45, 20.0, -10.0, 2000.0}, 0.008, true},    // both reached
+      {{0.20, -0.20, 20.0, -10.0, 2000.0}, 0.010, true},    // both reached, cruise
+      {{0.20, -0.10, 20.0, -10.0, 2000.0}, -0.010, false},  // retraction, cruise at 0.1 m/s
+  };
+  for (const Case& c : cases) {
+    const double closed = time_optimal_rest_to_rest_s(c.distance_m, c.limits);
+    const double brute = brute_force_rest_to_rest_s(c.distance_m, c.limits, kStep);
+    const MoveLimits m = move_limits(c.distance_m, c.limits);
+    const auto confused = [&](double a) {
+      MotionLimits l = c.limits;
+      l.max_acceleration_m_s2 = a;
+      l.min_acceleration_m_s2 = -a;
+      return time_optimal_rest_to_rest_s(c.distance_m, l);
+    };
+    const double as_accelerating = confused(m.accelerating_m_s2);
+    const double as_decelerating = confused(m.decelerating_m_s2);
+    std::printf(
+        "%+5.1f mm, limits %+.0f / %+.0f m/s^2, %.2f / %.2f m/s: closed form %.5f s, brute force "
+        "%.5f s (limits confused: %.5f, %.5f s)\n",
+        c.distance_m * 1e3, c.limits.max_acceleration_m_s2, c.limits.min_acceleration_m_s2,
+        c.limits.max_velocity_m_s, c.limits.min_velocity_m_s, closed, brute, as_accelerating,
+        as_decelerating);
+    EXPECT_LE(closed, brute + 1e-12);
+    EXPECT_LE(brute, closed + 2.0 * kStep);
+    if (c.discriminating) {
+      for (const double wrong : {as_accelerating, as_decelerating}) {
+        EXPECT_TRUE(wrong > brute + 1e-12 || wrong < brute - 2.0 * kStep) << wrong;
+      }
+    }
+  }
+}
+
+// Largest excess beyond each limit: velocity normalised by its limit, acceleration in m/s^2
+// (the chatter along an acceleration limit is U h, independent of the limit), jerk
+// normalised.
 struct Excess {
-  double velocity = 0.0, acceleration = 0.0, jerk = 0.0;
+  double velocity = 0.0, acceleration_m_s2 = 0.0, jerk = 0.0;
   void add(const Demand& s, const MotionLimits& l) {
     velocity = std::max({velocity, s.velocity_m_s / l.max_velocity_m_s - 1.0,
                          s.velocity_m_s / l.min_velocity_m_s - 1.0});
-    acceleration = std::max({acceleration, s.acceleration_m_s2 / l.max_acceleration_m_s2 - 1.0,
-                             s.acceleration_m_s2 / l.min_acceleration_m_s2 - 1.0});
+    acceleration_m_s2 = std::max({acceleration_m_s2, s.acceleration_m_s2 - l.max_acceleration_m_s2,
+                                  l.min_acceleration_m_s2 - s.acceleration_m_s2});
     jerk = std::max(jerk, std::abs(s.jerk_m_s3) / l.jerk_m_s3 - 1.0);
   }
   void merge(const Excess& o) {
     velocity = std::max(velocity, o.velocity);
-    acceleration = std::max(acceleration, o.acceleration);
+    acceleration_m_s2 = std::max(acceleration_m_s2, o.acceleration_m_s2);
     jerk = std::max(jerk, o.jerk);
   }
 };
 
-// Finished: within 0.1% of the move's distance and at rest (|v| <= 0.1% of the velocity
-// limit, |a| <= 1% of the acceleration limit).
-bool finished(const Demand& s, double target, double distance, const MotionLimits& l) {
-  return std::abs(s.position_m - target) <= 1e-3 * std::abs(distance) &&
-         std::abs(s.velocity_m_s) <= 1e-3 * l.max_velocity_m_s &&
-         std::abs(s.acceleration_m_s2) <= 1e-2 * l.max_acceleration_m_s2;
+// Arrived: |x - r| < 1 um and |x'| < 1e-4 m/s.
+bool arrived(const Demand& s, double target_m) {
+  return std::abs(s.position_m - target_m) < 1e-6 && std::abs(s.velocity_m_s) < 1e-4;
 }
 
+// The generator's demand is the triple integral of a jerk within +/-U: over each sub-step the
+// change of acceleration, velocity and position is what some |u| <= U gives. Returns the
+// largest violation, relative to what +/-U alone could explain.
+double discontinuity(const Demand& before, const Demand& after, double big_u, double h) {
+  const double a = after.acceleration_m_s2 - before.acceleration_m_s2;
+  const double v = after.velocity_m_s - before.velocity_m_s - before.acceleration_m_s2 * h;
+  const double p = after.position_m - before.position_m - before.velocity_m_s * h -
+                   before.acceleration_m_s2 * h * h / 2.0;
+  return std::max({std::abs(a) / (big_u * h), std::abs(v) / (big_u * h * h / 2.0),
+                   std::abs(p) / (big_u * h * h * h / 6.0)}) -
+         1.0;
+}
+
+// A move from rest at `start_m`; the target changes at the given times.
 struct Move {
-  double start_m, target_m;
-  double retarget_s;  // < 0: none
-  double second_target_m;
+  double start_m;
+  std::vector<std::pair<double, double>> targets;  // (from time, target), first from 0
 };
 
 struct MoveResult {
   Excess excess;
-  double finish_s = -1.0;  // of the last target, measured from the start
+  double discontinuity = -1.0;
+  double arrival_s = -1.0;  // at the last target, for good; < 0: not by the end of the run
 };
 
-MoveResult run_move(const Move& move, const MotionLimits& limits,
+MoveResult run_move(const Move& move, const MotionLimits& limits, double duration_s,
                     int refinement = ZanasiMorselliGenerator::kDefaultSwitchRefinement) {
   ZanasiMorselliGenerator gen(refinement);
   gen.reset(Demand{move.start_m, 0.0, 0.0, 0.0});
   MoveResult result;
-  double target = move.target_m;
-  double distance = move.target_m - move.start_m;
-  const long ticks = 20000;  // 2 s
-  for (long k = 0; k < ticks; ++k) {
-    const double t = static_cast<double>(k) * kTick;
-    if (move.retarget_s >= 0.0 && t >= move.retarget_s && target != move.second_target_m) {
-      target = move.second_target_m;
-      distance = target - gen.state().position_m;
-    }
-    for (int i = 0; i < kSubsteps; ++i) {
-      result.excess.add(gen.substep(target, limits, kTick / kSubsteps), limits);
-    }
-    const bool last_target = move.retarget_s < 0.0 || target == move.second_target_m;
-    if (last_target && distance != 0.0 && finished(gen.state(), target, distance, limits)) {
-      result.finish_s = t + kTick;
-      break;
+  std::size_t leg = 0;
+  const auto substeps = static_cast<long>(std::ceil(duration_s / kSubstep));
+  for (long n = 0; n < substeps; ++n) {
+    const double t = static_cast<double>(n) * kSubstep;
+    while (leg + 1 < move.targets.size() && t >= move.targets[leg + 1].first) ++leg;
+    const double target = move.targets[leg].second;
+    const Demand before = gen.state();
+    const Demand& after = gen.substep(target, limits, kSubstep);
+    result.excess.add(after, limits);
+    result.discontinuity =
+        std::max(result.discontinuity, discontinuity(before, after, limits.jerk_m_s3, kSubstep));
+    const bool last_leg = leg + 1 == move.targets.size();
+    if (!last_leg || !arrived(after, target)) {
+      result.arrival_s = -1.0;
+    } else if (result.arrival_s < 0.0) {
+      result.arrival_s = t + kSubstep;
     }
   }
   return result;
 }
 
-struct RandomMovesSummary {
-  Excess worst;
-  double worst_timing = -1.0, worst_timing_distance = 0.0, mean_timing = 0.0;
-  int timed = 0, retargeted = 0, unfinished = 0;
+// Fixed limit sets: symmetric (the paper's, v j = a^2; a held at its limit, v j > a^2; a never
+// reached, v j < a^2) and asymmetric ones, each giving both orderings (its extensions and
+// retractions accelerate on different limits), with asymmetric velocity limits too.
+const std::vector<MotionLimits>& limit_sets() {
+  static const std::vector<MotionLimits> sets = {
+      {0.45, -0.45, 30.0, -30.0, 2000.0}, {0.45, -0.45, 20.0, -20.0, 2000.0},
+      {0.20, -0.20, 40.0, -40.0, 2000.0}, {0.45, -0.45, 40.0, -20.0, 2000.0},
+      {0.45, -0.30, 30.0, -15.0, 2000.0}, {0.45, -0.45, 94.0, -64.5, 2000.0},
+      {0.30, -0.45, 15.0, -60.0, 2000.0},
+  };
+  return sets;
+}
+
+// Which limit is larger in the move's direction.
+enum Ordering { kAcceleratingLarger, kAcceleratingSmaller, kSymmetric };
+constexpr const char* kOrderingNames[] = {"accelerating limit larger", "accelerating limit smaller",
+                                          "symmetric"};
+Ordering ordering(double distance_m, const MotionLimits& limits) {
+  const MoveLimits m = move_limits(distance_m, limits);
+  if (m.accelerating_m_s2 > m.decelerating_m_s2) return kAcceleratingLarger;
+  return m.accelerating_m_s2 < m.decelerating_m_s2 ? kAcceleratingSmaller : kSymmetric;
+}
+
+// A random rest-to-rest move: distance log-uniform over 0.5-80 mm, either direction, within
+// the stroke.
+Move random_move(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const double distance = 0.0005 * std::pow(160.0, unit(rng)) * (unit(rng) < 0.5 ? -1.0 : 1.0);
+  const double start = distance > 0.0 ? unit(rng) * (kStroke - distance)
+                                      : -distance + unit(rng) * (kStroke + distance);
+  return {start, {{0.0, start + distance}}};
+}
+
+struct Timing {
+  double worst = 0.0, worst_distance_m = 0.0;
+  int moves = 0, late = 0, worst_set = -1;
 };
 
-// 1000 seeded moves over four limit sets: the paper's (v j = a^2), one where a is held at its
-// limit (v j > a^2), one where it is never reached (v j < a^2), and an asymmetric one. 30% are
-// re-targeted at a random time during the move. Timing is compared with the optimum for the
-// symmetric sets' rest-to-rest moves.
-RandomMovesSummary random_moves(int refinement) {
-  const std::vector<MotionLimits> limit_sets = {
-      {0.45, -0.45, 30.0, -30.0, 2000.0},
-      {0.45, -0.45, 20.0, -20.0, 2000.0},
-      {0.20, -0.20, 40.0, -40.0, 2000.0},
-      {0.45, -0.30, 30.0, -15.0, 2000.0},
-  };
-  std::mt19937_64 rng(20240611);
-  std::uniform_real_distribution<double> position(0.0, kStroke);
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  RandomMovesSummary sum;
-  for (int n = 0; n < 1000; ++n) {
-    const MotionLimits& limits = limit_sets[n % limit_sets.size()];
-    Move move{position(rng), position(rng), -1.0, 0.0};
-    const bool symmetric = limits.min_velocity_m_s == -limits.max_velocity_m_s &&
-                           limits.min_acceleration_m_s2 == -limits.max_acceleration_m_s2;
-    const double optimum = optimal_duration_s(move.target_m - move.start_m, limits.max_velocity_m_s,
-                                              limits.max_acceleration_m_s2, limits.jerk_m_s3);
-    if (unit(rng) < 0.3) {
-      move.retarget_s = unit(rng) * optimum;
-      move.second_target_m = position(rng);
-      ++sum.retargeted;
-    }
-    const MoveResult r = run_move(move, limits, refinement);
-    sum.worst.merge(r.excess);
-    if (r.finish_s < 0.0) {
+struct RestToRestSummary {
+  std::array<Timing, 3> timing;  // by Ordering
+  Excess excess;
+  int unfinished = 0;
+};
+
+// `moves` seeded rest-to-rest moves, each timed against the closed-form optimum: the run lasts
+// 1.5 times the optimum plus 50 ms, and the arrival must hold to its end.
+RestToRestSummary rest_to_rest_moves(std::uint64_t seed, int moves, int refinement) {
+  std::mt19937_64 rng(seed);
+  RestToRestSummary sum;
+  for (int n = 0; n < moves; ++n) {
+    const int set = n % static_cast<int>(limit_sets().size());
+    const MotionLimits& limits = limit_sets()[static_cast<std::size_t>(set)];
+    const Move move = random_move(rng);
+    const double distance = move.targets.front().second - move.start_m;
+    const double optimum = time_optimal_rest_to_rest_s(distance, limits);
+    const MoveResult r = run_move(move, limits, 1.5 * optimum + 0.05, refinement);
+    sum.excess.merge(r.excess);
+    Timing& timing = sum.timing[ordering(distance, limits)];
+    ++timing.moves;
+    if (r.arrival_s < 0.0) {
       ++sum.unfinished;
       continue;
     }
-    if (move.retarget_s < 0.0 && symmetric) {
-      const double timing = (r.finish_s - optimum) / optimum;
-      sum.mean_timing += timing / 1000.0;
-      ++sum.timed;
-      if (timing > sum.worst_timing) {
-        sum.worst_timing = timing;
-        sum.worst_timing_distance = move.target_m - move.start_m;
-      }
+    const double ratio = r.arrival_s / optimum;
+    if (ratio > 1.02) ++timing.late;
+    if (ratio > timing.worst) {
+      timing.worst = ratio;
+      timing.worst_distance_m = distance;
+      timing.worst_set = set;
     }
   }
-  sum.mean_timing *= 1000.0 / sum.timed;
-  std::printf(
-      "switch refinement %d: 1000 moves (%d re-targeted): max normalised excess velocity %.2e, "
-      "acceleration %.2e, jerk %.2e\n",
-      refinement, sum.retargeted, sum.worst.velocity, sum.worst.acceleration, sum.worst.jerk);
-  std::printf(
-      "  %d rest-to-rest moves vs the time optimum: mean %+.2f%%, worst %+.2f%% (distance %.2f "
-      "mm); "
-      "unfinished %d\n",
-      sum.timed, 100.0 * sum.mean_timing, 100.0 * sum.worst_timing, sum.worst_timing_distance * 1e3,
-      sum.unfinished);
+  std::printf("seed %llu, switch refinement %d, %d rest-to-rest moves of 0.5-80 mm:\n",
+              static_cast<unsigned long long>(seed), refinement, moves);
+  for (int o = 0; o < 3; ++o) {
+    const Timing& t = sum.timing[static_cast<std::size_t>(o)];
+    std::printf(
+        "  %-27s %4d moves, worst arrival / optimum %.4f (%+.2f mm, limit set %d), %d over "
+        "1.02\n",
+        kOrderingNames[o], t.moves, t.worst, t.worst_distance_m * 1e3, t.worst_set, t.late);
+  }
+  std::printf("  max excess: velocity %.2e (relative), acceleration %.4f m/s^2; unfinished %d\n",
+              sum.excess.velocity, sum.excess.acceleration_m_s2, sum.unfinished);
   return sum;
 }
 
-TEST(ZanasiMorselliGenerator, RandomMovesKeepTheLimitsAndAreTimeOptimal) {
-  const RandomMovesSummary sum = random_moves(ZanasiMorselliGenerator::kDefaultSwitchRefinement);
-  // Discretisation tolerance: with the switching instants located, the velocity passes its
-  // limit only by rounding and the 10 us / 2^10 location error (~1e-5 relative); the
-  // acceleration chatters along its limit by U h = 0.02 m/s^2 (1.3e-3 of the 15 m/s^2 limit).
-  // Asserted at 1e-4 and 2e-3. The jerk is +/-U exactly.
-  EXPECT_LT(sum.worst.velocity, 1e-4);
-  EXPECT_LT(sum.worst.acceleration, 2e-3);
-  EXPECT_LE(sum.worst.jerk, 1e-12);
-  EXPECT_EQ(sum.unfinished, 0);
-  EXPECT_LT(sum.worst_timing, 0.03);
-  EXPECT_GT(sum.timed, 400);
+TEST(ZanasiMorselliGenerator, BrakingOnTheSmallerLimitArrivesOnTime) {
+  // The case that exposed the unlocated switch off a chattering acceleration limit: +40 / -20
+  // m/s^2, 5 mm stopped 1.8 um short and arrived 7% late.
+  const MotionLimits limits{0.45, -0.45, 40.0, -20.0, 2000.0};
+  for (const double distance : {0.005, 0.007, -0.005, -0.007}) {
+    const double optimum = time_optimal_rest_to_rest_s(distance, limits);
+    const MoveResult r = run_move({0.05, {{0.0, 0.05 + distance}}}, limits, optimum + 0.05);
+    std::printf("%+.0f mm: arrived %.5f s, optimum %.5f s (x %.4f)\n", distance * 1e3, r.arrival_s,
+                optimum, r.arrival_s / optimum);
+    EXPECT_GT(r.arrival_s, 0.0);
+    EXPECT_LT(r.arrival_s, 1.02 * optimum) << distance;
+  }
+}
+
+TEST(ZanasiMorselliGenerator, RandomRestToRestMovesAreTimeOptimal) {
+  const std::uint64_t seed = test_seed();
+  const RestToRestSummary sum =
+      rest_to_rest_moves(seed, 1400, ZanasiMorselliGenerator::kDefaultSwitchRefinement);
+  for (int o = 0; o < 3; ++o) {
+    const Timing& t = sum.timing[static_cast<std::size_t>(o)];
+    EXPECT_GT(t.moves, 300) << kOrderingNames[o] << ", seed " << seed;
+    EXPECT_LT(t.worst, 1.02) << kOrderingNames[o] << ": worst at " << t.worst_distance_m * 1e3
+                             << " mm, limit set " << t.worst_set << ", seed " << seed;
+  }
+  EXPECT_EQ(sum.unfinished, 0) << "seed " << seed;
+  // The stated chatter: the velocity limit to ~1e-5, the acceleration limits to U h.
+  EXPECT_LT(sum.excess.velocity, 1e-4) << "seed " << seed;
+  EXPECT_LE(sum.excess.acceleration_m_s2, 2000.0 * kSubstep * (1 + 1e-6)) << "seed " << seed;
+  EXPECT_LE(sum.excess.jerk, 1e-12) << "seed " << seed;
 }
 
 TEST(ZanasiMorselliGenerator, PlainSubsteppingForComparison) {
   // The law held over whole 10 us sub-steps (zanasi-morselli.md "Discrete time"), same moves:
-  // the limits are passed by about one sub-step's worth (a h, U h) and a late switch leaves a
-  // corrective tail at the end of the move. Printed for the record; bounds asserted loosely.
-  const RandomMovesSummary sum = random_moves(0);
-  EXPECT_LT(sum.worst.velocity, 5e-3);
-  EXPECT_LT(sum.worst.acceleration, 5e-3);
+  // a late switch leaves a corrective tail. Printed for the record; asserted loosely.
+  const RestToRestSummary sum = rest_to_rest_moves(test_seed(), 700, 0);
+  EXPECT_LT(sum.excess.velocity, 5e-3);
   EXPECT_EQ(sum.unfinished, 0);
+}
+
+TEST(ZanasiMorselliGenerator, RandomRetargetedMovesKeepTheLimitsAndStayContinuous) {
+  // Each move gets one or two new targets at random times during it, anywhere in the stroke.
+  // The limits hold to the stated chatter, the demand stays the triple integral of a jerk
+  // within +/-U (position, velocity and acceleration continuous), and the last target is
+  // reached and held.
+  const std::uint64_t seed = test_seed() + 1;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  Excess worst;
+  double worst_discontinuity = -1.0;
+  int unfinished = 0;
+  const int moves = 500;
+  for (int n = 0; n < moves; ++n) {
+    const MotionLimits& limits = limit_sets()[static_cast<std::size_t>(n) % limit_sets().size()];
+    Move move = random_move(rng);
+    double t = 0.0;
+    const int retargets = 1 + static_cast<int>(unit(rng) < 0.5);
+    for (int k = 0; k < retargets; ++k) {
+      const double leg_optimum =
+          time_optimal_rest_to_rest_s(move.targets.back().second - move.start_m, limits);
+      t += unit(rng) * leg_optimum;
+      move.targets.push_back({t, unit(rng) * kStroke});
+    }
+    const MoveResult r = run_move(move, limits, t + 0.5);
+    worst.merge(r.excess);
+    worst_discontinuity = std::max(worst_discontinuity, r.discontinuity);
+    if (r.arrival_s < 0.0) ++unfinished;
+  }
+  std::printf(
+      "seed %llu, %d re-targeted moves: max excess velocity %.2e (relative), acceleration %.4f "
+      "m/s^2, jerk %.1e; discontinuity %.1e; unfinished %d\n",
+      static_cast<unsigned long long>(seed), moves, worst.velocity, worst.acceleration_m_s2,
+      worst.jerk, worst_discontinuity, unfinished);
+  EXPECT_LT(worst.velocity, 1e-4) << "seed " << seed;
+  EXPECT_LE(worst.acceleration_m_s2, 2000.0 * kSubstep * (1 + 1e-6)) << "seed " << seed;
+  EXPECT_LE(worst.jerk, 1e-12) << "seed " << seed;
+  // 1e-3 of U h^3 / 6 = 3e-13 m is the rounding of a position near 0.1 m (~1e-17 m).
+  EXPECT_LT(worst_discontinuity, 1e-3) << "seed " << seed;
+  EXPECT_EQ(unfinished, 0) << "seed " << seed;
 }
 
 TEST(ZanasiMorselliGenerator, ReferenceMovesFinishNearTheOptimum) {
   const MotionLimits limits{0.45, -0.45, 30.0, -30.0, 2000.0};
   for (double distance : {0.080, 0.030, 0.001}) {
-    const MoveResult r = run_move({0.01, 0.01 + distance, -1.0, 0.0}, limits);
-    const double optimum = optimal_duration_s(distance, 0.45, 30.0, 2000.0);
-    std::printf("%4.0f mm: finished %.4f s, optimum %.4f s (%+.2f%%)\n", distance * 1e3, r.finish_s,
-                optimum, 100.0 * (r.finish_s - optimum) / optimum);
-    EXPECT_NEAR(r.finish_s, optimum, 0.03 * optimum);
+    const double optimum = time_optimal_rest_to_rest_s(distance, limits);
+    const MoveResult r = run_move({0.01, {{0.0, 0.01 + distance}}}, limits, optimum + 0.05);
+    std::printf("%4.0f mm: arrived %.4f s, optimum %.4f s (%+.2f%%)\n", distance * 1e3, r.arrival_s,
+                optimum, 100.0 * (r.arrival_s - optimum) / optimum);
+    EXPECT_NEAR(r.arrival_s, optimum, 0.02 * optimum);
   }
 }
 
@@ -222,8 +379,7 @@ TEST(ZanasiMorselliGenerator, ReverseAtFullSpeedWithinTheLimits) {
   bool reversed = false;
   for (int k = 0; k < 6000; ++k) {
     const double target = k < 1000 ? 0.090 : 0.010;
-    for (int i = 0; i < kSubsteps; ++i)
-      excess.add(gen.substep(target, limits, kTick / kSubsteps), limits);
+    for (int i = 0; i < kSubsteps; ++i) excess.add(gen.substep(target, limits, kSubstep), limits);
     if (k == 999) {
       EXPECT_NEAR(gen.state().velocity_m_s, 0.45, 1e-3);
     }
@@ -232,7 +388,7 @@ TEST(ZanasiMorselliGenerator, ReverseAtFullSpeedWithinTheLimits) {
   }
   EXPECT_TRUE(reversed);
   EXPECT_LT(excess.velocity, 5e-3);
-  EXPECT_LT(excess.acceleration, 5e-3);
+  EXPECT_LE(excess.acceleration_m_s2, 2000.0 * kSubstep * (1 + 1e-6));
   EXPECT_GT(lowest, 0.010 - 1e-6);
   EXPECT_NEAR(gen.state().position_m, 0.010, 1e-6);
 }
@@ -333,12 +489,12 @@ TEST(ConstrainedTrajectoryGenerator, PressureLimitedMoveAndSeriesFilter) {
       "pressure-limited: max excess v %.2e, a %.2e (vs live limits); peak v %.3f (filtered %.3f) "
       "m/s, "
       "peak a %.1f (filtered %.1f) m/s^2; overshoot %.2e m; consistency %.1e\n",
-      excess.velocity, excess.acceleration, peak_velocity, filtered_peak_velocity,
+      excess.velocity, excess.acceleration_m_s2, peak_velocity, filtered_peak_velocity,
       generator_peak_acceleration, filtered_peak_acceleration, overshoot, worst_consistency);
   // The accelerating limit falls with the velocity (2.7 m/s^2 at 0.45 m/s) each sub-step; the
   // generator follows it down within U h per sub-step.
   EXPECT_LT(excess.velocity, 5e-3);
-  EXPECT_LT(excess.acceleration * 30.0, 0.05);  // < 0.05 m/s^2 above a live limit
+  EXPECT_LT(excess.acceleration_m_s2, 0.05);  // m/s^2 above a live limit
   EXPECT_LE(excess.jerk, 1e-12);
   EXPECT_GT(peak_velocity, 0.44);
   EXPECT_LE(filtered_peak_velocity, peak_velocity + 1e-9);

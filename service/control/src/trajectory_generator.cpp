@@ -92,7 +92,23 @@ void ZanasiMorselliGenerator::reset(const Demand& state) {
   state_ = state;
   state_.jerk_m_s3 = 0.0;
   cached_ = false;
-  quiet_ = {kQuietSubsteps, kQuietSubsteps, kQuietSubsteps};
+  ahead_cached_ = false;
+  quiet_ = {kQuietSubsteps, kQuietSubsteps};
+}
+
+ZanasiMorselliGenerator::Switch ZanasiMorselliGenerator::switch_between(const Law& before,
+                                                                        const Law& after) {
+  if (after.position_jerk_m_s3 != before.position_jerk_m_s3) return Switch::kSurface;
+  if (after.jerk_m_s3 == before.jerk_m_s3) return Switch::kNone;
+  return after.velocity_signature != before.velocity_signature ? Switch::kVelocityLimit
+                                                               : Switch::kAccelerationLimit;
+}
+
+bool ZanasiMorselliGenerator::settled(const Demand& s, double target_m, double jerk_m_s3,
+                                      double h) {
+  const double band = kSettledBand * jerk_m_s3 * h;
+  return std::abs(s.acceleration_m_s2) <= band && std::abs(s.velocity_m_s) <= band * h &&
+         std::abs(s.position_m - target_m) <= band * h * h;
 }
 
 const Demand& ZanasiMorselliGenerator::substep(double target_m, const MotionLimits& limits,
@@ -100,27 +116,38 @@ const Demand& ZanasiMorselliGenerator::substep(double target_m, const MotionLimi
   const bool reuse = cached_ && target_m == cached_target_m_ && limits == cached_limits_;
   const Law start = reuse ? cached_law_ : law(state_, target_m, limits);
   Demand next = integrate(state_, start.jerk_m_s3, h);
-  Law end = law(next, target_m, limits);
+  // The look-ahead of the previous sub-step is this one's end when nothing changed since.
+  Law end = reuse && ahead_cached_ && ahead_h_s_ == h ? ahead_law_ : law(next, target_m, limits);
+  ahead_cached_ = false;
   // The law switched inside the sub-step: locate the instant to h / 2^n, hold u up to it and
-  // the new u after it. The switch is classified by its cause, in this order: the position law
-  // u_c (a switching surface crossed), the velocity law (a velocity limit approached), else
-  // the acceleration bound. Along a surface or a limit the law chatters (u flips every few
-  // sub-steps, +/-U h in acceleration): only the first switch of a kind after kQuietSubsteps
-  // without one is located, so the chatter costs no extra evaluations.
-  int kind = -1;
-  if (end.position_jerk_m_s3 != start.position_jerk_m_s3) {
-    kind = 0;
-  } else if (end.jerk_m_s3 != start.jerk_m_s3) {
-    kind = end.velocity_signature != start.velocity_signature ? 1 : 2;
+  // the new u after it (see the header for which switches are located).
+  const Switch kind = switch_between(start, end);
+  // Whether the law at another state still agrees with `start` in what switched. A surface
+  // crossing may come with a velocity-limit switch in the same sub-step; the earlier counts.
+  const auto unchanged = [&](const Law& l) {
+    const bool same_velocity_law = l.velocity_signature == start.velocity_signature;
+    if (kind == Switch::kSurface) {
+      return l.position_jerk_m_s3 == start.position_jerk_m_s3 && same_velocity_law;
+    }
+    if (kind == Switch::kVelocityLimit) return same_velocity_law;
+    return l.jerk_m_s3 == start.jerk_m_s3;
+  };
+  bool locate = false;
+  if (refinement_ > 0 && kind != Switch::kNone && !settled(next, target_m, limits.jerk_m_s3, h)) {
+    if (kind == Switch::kSurface) {
+      ahead_law_ = law(integrate(next, end.jerk_m_s3, h), target_m, limits);
+      ahead_cached_ = true;
+      ahead_h_s_ = h;
+      locate = !unchanged(ahead_law_);
+    } else {
+      locate = quiet_[limit_index(kind)] >= kQuietSubsteps;
+    }
   }
-  const bool locate = refinement_ > 0 && kind >= 0 && quiet_[kind] >= kQuietSubsteps;
-  for (int k = 0; k < 3; ++k) quiet_[k] = k == kind ? 0 : std::min(quiet_[k] + 1, kQuietSubsteps);
+  for (const Switch limit : {Switch::kVelocityLimit, Switch::kAccelerationLimit}) {
+    int& quiet = quiet_[limit_index(limit)];
+    quiet = limit == kind ? 0 : std::min(quiet + 1, kQuietSubsteps);
+  }
   if (locate) {
-    const auto unchanged = [&](const Law& l) {
-      if (kind == 0) return l.position_jerk_m_s3 == start.position_jerk_m_s3;
-      if (kind == 1) return l.velocity_signature == start.velocity_signature;
-      return l.jerk_m_s3 == start.jerk_m_s3;
-    };
     double held = 0.0;
     double switched = h;
     for (int i = 0; i < refinement_; ++i) {
@@ -134,6 +161,7 @@ const Demand& ZanasiMorselliGenerator::substep(double target_m, const MotionLimi
     const Demand at_switch = integrate(state_, start.jerk_m_s3, switched);
     next = integrate(at_switch, law(at_switch, target_m, limits).jerk_m_s3, h - switched);
     end = law(next, target_m, limits);
+    ahead_cached_ = false;
   }
   state_ = next;
   cached_ = true;

@@ -20,19 +20,38 @@
 // early public port are avoided.) Evaluated per sub-step of h = dt/substeps (the law chatters
 // at the sampling rate; ~10 sub-steps per 10 kHz tick keep the ripple <= 0.08 m/s^2) and
 // integrated exactly with u held: x += x'h + x''h^2/2 + uh^3/6, x' += x''h + uh^2/2, x'' += uh.
+// Direction convention: every limit is in absolute direction, not relative to the move.
+// max_* bound motion towards +x and min_* towards -x, so an extension (target above) speeds up
+// on max_acceleration and brakes on min_acceleration, and a retraction speeds up on the
+// negative limit min_acceleration and brakes on the positive one (Table 6: the limits belong
+// to the chambers, not to the move).
 // Switch location: held for a whole sub-step, u switches up to h late, which leaves the
 // trajectory up to v h (4.5 um at 0.45 m/s, h = 10 us) off its switching surface; it then
-// misses the target at rest and needs a corrective move of a few ms (rest-to-rest times up to
-// ~10% above the optimum; tests/control/trajectory_generator_test.cpp). So when the law at the
+// misses the target at rest and needs a corrective move of a few ms. So when the law at the
 // end of a sub-step differs from the u held over it, the switching instant inside the
-// sub-step is located by bisection (switch_refinement_iterations halvings of h, the law
-// evaluated on the exactly integrated state) and the sub-step is integrated exactly in two
-// pieces. A switch is classified by its cause (a switching surface crossed, i.e. u_c changed;
-// else a velocity limit approached; else an acceleration limit reached) and located only if
-// it is the first of its kind for 8 sub-steps, so the chatter along a surface or a limit
-// costs no extra evaluations. A sub-step is split at most once. With 10 halvings rest-to-rest
-// times are within 0.5% of the optimum and the velocity limit is kept to ~1e-5; 0 gives plain
-// sub-stepping.
+// sub-step may be located by bisection (switch_refinement_iterations halvings of h, the law
+// evaluated on the exactly integrated state) and the sub-step integrated exactly in two
+// pieces; a sub-step is split at most once. A switch is classified by its cause: a switching
+// surface crossed (u_c changed); else a velocity limit approached; else an acceleration limit
+// reached. Along a surface or a limit the law chatters (u flips every one to three sub-steps,
+// +/-U h in acceleration), and locating every flip would cost ten evaluations per sub-step:
+//  - a limit switch is located when it is the first of its kind for 8 sub-steps: reaching a
+//    limit is a switch out of a quiet stretch;
+//  - a surface switch is located when the law, looking one sub-step ahead with the new u, has
+//    not switched back: a crossing, not a flip of the chatter. Leaving a limit (the end of an
+//    acceleration plateau or of the cruise) is a surface switch in the middle of the limit's
+//    chatter, which a quiet-stretch rule never locates: with +40 / -20 m/s^2 a 5 mm move then
+//    braked up to a sub-step late, stopped 1.8 um short and needed a 3 ms corrective move
+//    (7% over the optimum). The look-ahead is the next sub-step's end evaluation when the
+//    target and limits stay, so the chatter costs no extra evaluations then;
+//  - nothing is located once settled at the target (|x - r| <= 100 U h^3, |x'| <= 100 U h^2,
+//    |x''| <= 100 U h: 0.2 nm, 20 um/s, 2 m/s^2 at U = 2000, h = 10 us), where the chatter
+//    about the target would otherwise be located on most sub-steps.
+// Measured with 10 halvings, 10 sub-steps of 10 us (tests/control/trajectory_generator_test.cpp,
+// seeded rest-to-rest moves of 0.5-80 mm over symmetric and both asymmetric orderings, arrival
+// |x - r| < 1 um and |x'| < 1e-4 m/s for good): within MEASURED of the time optimum; the velocity
+// limit is kept to ~1e-5 relative and the acceleration limits to U h. 0 halvings gives plain
+// sub-stepping (up to ~12% late).
 //
 // ConstrainedTrajectoryGenerator adds, per sub-step:
 //  - acceleration limits from the live supply and return pressures (Table 6, Eq. 42-46),
@@ -127,9 +146,20 @@ class ZanasiMorselliGenerator {
   Law cached_law_{0.0, 0.0, 0.0};
   double cached_target_m_ = 0.0;
   MotionLimits cached_limits_;
-  // Sub-steps since the last switch of each kind (surface, velocity, acceleration limit).
+  // What switched between two evaluations of the law, in this order of precedence.
+  enum class Switch { kNone, kSurface, kVelocityLimit, kAccelerationLimit };
+  static Switch switch_between(const Law& before, const Law& after);
+  static int limit_index(Switch limit) { return limit == Switch::kVelocityLimit ? 0 : 1; }
+  // Within kSettledBand sub-steps' worth of jerk (U h, U h^2, U h^3) of rest at the target.
+  static constexpr double kSettledBand = 100.0;
+  static bool settled(const Demand& state, double target_m, double jerk_m_s3, double h_s);
+  // Sub-steps since the last velocity-limit and acceleration-limit switch.
   static constexpr int kQuietSubsteps = 8;
-  std::array<int, 3> quiet_{kQuietSubsteps, kQuietSubsteps, kQuietSubsteps};
+  std::array<int, 2> quiet_{kQuietSubsteps, kQuietSubsteps};
+  // The law one sub-step ahead with the u now held, from the last surface switch's look-ahead.
+  bool ahead_cached_ = false;
+  double ahead_h_s_ = 0.0;
+  Law ahead_law_{0.0, 0.0, 0.0};
 };
 
 class ConstrainedTrajectoryGenerator {
