@@ -24,6 +24,28 @@ Demand integrate(const Demand& s, double u, double h) {
       s.velocity_m_s + s.acceleration_m_s2 * h + u * h * h / 2.0, s.acceleration_m_s2 + u * h, u};
 }
 
+// Integration over dt with u held, kept from carrying the acceleration past a limit: u is cut
+// to land on the limit (within the jerk bound), and the landing is exact (the rounding of
+// a + u dt snapped to the limit), so that along a plateau the law sees the limit itself and
+// holds it with u = 0 rather than chattering inside it (see the header).
+Demand advance(const Demand& s, double u, double dt, const MotionLimits& l) {
+  if (!(dt > 0.0)) return s;
+  const double big_u = l.jerk_m_s3;
+  const double to_min = (l.min_acceleration_m_s2 - s.acceleration_m_s2) / dt;
+  const double to_max = (l.max_acceleration_m_s2 - s.acceleration_m_s2) / dt;
+  if (u < to_min && to_min <= big_u) {
+    Demand next = integrate(s, to_min, dt);
+    next.acceleration_m_s2 = l.min_acceleration_m_s2;
+    return next;
+  }
+  if (u > to_max && to_max >= -big_u) {
+    Demand next = integrate(s, to_max, dt);
+    next.acceleration_m_s2 = l.max_acceleration_m_s2;
+    return next;
+  }
+  return integrate(s, u, dt);
+}
+
 const ConstrainedTrajectoryGenerator::Params& validated(
     const ConstrainedTrajectoryGenerator::Params& params) {
   params.validate();
@@ -115,7 +137,7 @@ const Demand& ZanasiMorselliGenerator::substep(double target_m, const MotionLimi
                                                double h) {
   const bool reuse = cached_ && target_m == cached_target_m_ && limits == cached_limits_;
   const Law start = reuse ? cached_law_ : law(state_, target_m, limits);
-  Demand next = integrate(state_, start.jerk_m_s3, h);
+  Demand next = advance(state_, start.jerk_m_s3, h, limits);
   // The look-ahead of the previous sub-step is this one's end when nothing changed since.
   Law end = reuse && ahead_cached_ && ahead_h_s_ == h ? ahead_law_ : law(next, target_m, limits);
   ahead_cached_ = false;
@@ -135,7 +157,7 @@ const Demand& ZanasiMorselliGenerator::substep(double target_m, const MotionLimi
   bool locate = false;
   if (refinement_ > 0 && kind != Switch::kNone && !settled(next, target_m, limits.jerk_m_s3, h)) {
     if (kind == Switch::kSurface) {
-      ahead_law_ = law(integrate(next, end.jerk_m_s3, h), target_m, limits);
+      ahead_law_ = law(advance(next, end.jerk_m_s3, h, limits), target_m, limits);
       ahead_cached_ = true;
       ahead_h_s_ = h;
       locate = !unchanged(ahead_law_);
@@ -148,20 +170,23 @@ const Demand& ZanasiMorselliGenerator::substep(double target_m, const MotionLimi
     quiet = limit == kind ? 0 : std::min(quiet + 1, kQuietSubsteps);
   }
   if (locate) {
+    const double held_jerk = next.jerk_m_s3;  // u as held over the sub-step (perhaps cut)
     double held = 0.0;
     double switched = h;
     for (int i = 0; i < refinement_; ++i) {
       const double mid = 0.5 * (held + switched);
-      if (unchanged(law(integrate(state_, start.jerk_m_s3, mid), target_m, limits))) {
+      if (unchanged(law(integrate(state_, held_jerk, mid), target_m, limits))) {
         held = mid;
       } else {
         switched = mid;
       }
     }
-    const Demand at_switch = integrate(state_, start.jerk_m_s3, switched);
-    next = integrate(at_switch, law(at_switch, target_m, limits).jerk_m_s3, h - switched);
-    end = law(next, target_m, limits);
-    ahead_cached_ = false;
+    if (switched < h) {  // else the cut u held to the end (the limit is reached there)
+      const Demand at_switch = integrate(state_, held_jerk, switched);
+      next = advance(at_switch, law(at_switch, target_m, limits).jerk_m_s3, h - switched, limits);
+      end = law(next, target_m, limits);
+      ahead_cached_ = false;
+    }
   }
   state_ = next;
   cached_ = true;
