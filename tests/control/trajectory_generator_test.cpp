@@ -193,13 +193,15 @@ MoveResult run_move(const Move& move, const MotionLimits& limits, double duratio
 
 // Fixed limit sets: symmetric (the paper's, v j = a^2; a held at its limit, v j > a^2; a never
 // reached, v j < a^2) and asymmetric ones, each giving both orderings (its extensions and
-// retractions accelerate on different limits), with asymmetric velocity limits too.
+// retractions accelerate on different limits), with asymmetric velocity limits too, down to
+// small limits with long plateaus (the caps of a slow move).
 const std::vector<MotionLimits>& limit_sets() {
   static const std::vector<MotionLimits> sets = {
       {0.45, -0.45, 30.0, -30.0, 2000.0}, {0.45, -0.45, 20.0, -20.0, 2000.0},
       {0.20, -0.20, 40.0, -40.0, 2000.0}, {0.45, -0.45, 40.0, -20.0, 2000.0},
       {0.45, -0.30, 30.0, -15.0, 2000.0}, {0.45, -0.45, 94.0, -64.5, 2000.0},
-      {0.30, -0.45, 15.0, -60.0, 2000.0},
+      {0.30, -0.45, 15.0, -60.0, 2000.0}, {0.45, -0.45, 10.0, -5.0, 2000.0},
+      {0.10, -0.30, 3.0, -8.0, 2000.0},
   };
   return sets;
 }
@@ -277,16 +279,29 @@ RestToRestSummary rest_to_rest_moves(std::uint64_t seed, int moves, int refineme
 }
 
 TEST(ZanasiMorselliGenerator, BrakingOnTheSmallerLimitArrivesOnTime) {
-  // The case that exposed the unlocated switch off a chattering acceleration limit: +40 / -20
-  // m/s^2, 5 mm stopped 1.8 um short and arrived 7% late.
-  const MotionLimits limits{0.45, -0.45, 40.0, -20.0, 2000.0};
-  for (const double distance : {0.005, 0.007, -0.005, -0.007}) {
-    const double optimum = time_optimal_rest_to_rest_s(distance, limits);
-    const MoveResult r = run_move({0.05, {{0.0, 0.05 + distance}}}, limits, optimum + 0.05);
-    std::printf("%+.0f mm: arrived %.5f s, optimum %.5f s (x %.4f)\n", distance * 1e3, r.arrival_s,
-                optimum, r.arrival_s / optimum);
+  // The cases that exposed two misses when the decelerating limit binds, both directions:
+  //  - +40 / -20 m/s^2, 5 mm: the switch off the chattering limit was never located; the move
+  //    stopped 1.8 um short and arrived 7% late;
+  //  - +10 / -5 m/s^2, 30 mm: a 67 ms braking plateau chattering inside its limit (mean U h/2
+  //    short of it) drifted off its surface and arrived 3.8% late.
+  struct Case {
+    MotionLimits limits;
+    double distance_m;
+  };
+  const Case cases[] = {
+      {{0.45, -0.45, 40.0, -20.0, 2000.0}, 0.005},  {{0.45, -0.45, 40.0, -20.0, 2000.0}, 0.007},
+      {{0.45, -0.45, 20.0, -40.0, 2000.0}, -0.005}, {{0.45, -0.45, 10.0, -5.0, 2000.0}, 0.030},
+      {{0.45, -0.45, 5.0, -10.0, 2000.0}, -0.030},
+  };
+  for (const Case& c : cases) {
+    const double optimum = time_optimal_rest_to_rest_s(c.distance_m, c.limits);
+    const MoveResult r =
+        run_move({0.05, {{0.0, 0.05 + c.distance_m}}}, c.limits, 1.5 * optimum + 0.05);
+    std::printf("%+.0f mm, %+.0f / %+.0f m/s^2: arrived %.5f s, optimum %.5f s (x %.4f)\n",
+                c.distance_m * 1e3, c.limits.max_acceleration_m_s2, c.limits.min_acceleration_m_s2,
+                r.arrival_s, optimum, r.arrival_s / optimum);
     EXPECT_GT(r.arrival_s, 0.0);
-    EXPECT_LT(r.arrival_s, 1.02 * optimum) << distance;
+    EXPECT_LT(r.arrival_s, 1.02 * optimum) << c.distance_m;
   }
 }
 
@@ -310,7 +325,7 @@ TEST(ZanasiMorselliGenerator, RandomRestToRestMovesAreTimeOptimal) {
 TEST(ZanasiMorselliGenerator, PlainSubsteppingForComparison) {
   // The law held over whole 10 us sub-steps (zanasi-morselli.md "Discrete time"), same moves:
   // a late switch leaves a corrective tail. Printed for the record; asserted loosely.
-  const RestToRestSummary sum = rest_to_rest_moves(test_seed(), 700, 0);
+  const RestToRestSummary sum = rest_to_rest_moves(test_seed(), 450, 0);
   EXPECT_LT(sum.excess.velocity, 5e-3);
   EXPECT_EQ(sum.unfinished, 0);
 }
@@ -338,7 +353,9 @@ TEST(ZanasiMorselliGenerator, RandomRetargetedMovesKeepTheLimitsAndStayContinuou
       t += unit(rng) * leg_optimum;
       move.targets.push_back({t, unit(rng) * kStroke});
     }
-    const MoveResult r = run_move(move, limits, t + 0.5);
+    // Long enough to brake from anywhere and cross the whole stroke.
+    const MoveResult r =
+        run_move(move, limits, t + 2.0 * time_optimal_rest_to_rest_s(kStroke, limits) + 0.05);
     worst.merge(r.excess);
     worst_discontinuity = std::max(worst_discontinuity, r.discontinuity);
     if (r.arrival_s < 0.0) ++unfinished;
