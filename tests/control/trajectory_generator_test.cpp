@@ -316,9 +316,10 @@ TEST(ZanasiMorselliGenerator, RandomRestToRestMovesAreTimeOptimal) {
                              << " mm, limit set " << t.worst_set << ", seed " << seed;
   }
   EXPECT_EQ(sum.unfinished, 0) << "seed " << seed;
-  // The stated chatter: the velocity limit to ~1e-5, the acceleration limits to U h.
-  EXPECT_LT(sum.excess.velocity, 1e-4) << "seed " << seed;
-  EXPECT_LE(sum.excess.acceleration_m_s2, 2000.0 * kSubstep * (1 + 1e-6)) << "seed " << seed;
+  // The stated bounds: the velocity limit to 2e-5 (the location error of a switch), the fixed
+  // acceleration limits exactly (to rounding), the jerk exactly.
+  EXPECT_LT(sum.excess.velocity, 2e-5) << "seed " << seed;
+  EXPECT_LE(sum.excess.acceleration_m_s2, 1e-9) << "seed " << seed;
   EXPECT_LE(sum.excess.jerk, 1e-12) << "seed " << seed;
 }
 
@@ -365,8 +366,8 @@ TEST(ZanasiMorselliGenerator, RandomRetargetedMovesKeepTheLimitsAndStayContinuou
       "m/s^2, jerk %.1e; discontinuity %.1e; unfinished %d\n",
       static_cast<unsigned long long>(seed), moves, worst.velocity, worst.acceleration_m_s2,
       worst.jerk, worst_discontinuity, unfinished);
-  EXPECT_LT(worst.velocity, 1e-4) << "seed " << seed;
-  EXPECT_LE(worst.acceleration_m_s2, 2000.0 * kSubstep * (1 + 1e-6)) << "seed " << seed;
+  EXPECT_LT(worst.velocity, 2e-5) << "seed " << seed;
+  EXPECT_LE(worst.acceleration_m_s2, 1e-9) << "seed " << seed;
   EXPECT_LE(worst.jerk, 1e-12) << "seed " << seed;
   // 1e-3 of U h^3 / 6 = 3e-13 m is the rounding of a position near 0.1 m (~1e-17 m).
   EXPECT_LT(worst_discontinuity, 1e-3) << "seed " << seed;
@@ -405,7 +406,7 @@ TEST(ZanasiMorselliGenerator, ReverseAtFullSpeedWithinTheLimits) {
   }
   EXPECT_TRUE(reversed);
   EXPECT_LT(excess.velocity, 5e-3);
-  EXPECT_LE(excess.acceleration_m_s2, 2000.0 * kSubstep * (1 + 1e-6));
+  EXPECT_LE(excess.acceleration_m_s2, 1e-9);
   EXPECT_GT(lowest, 0.010 - 1e-6);
   EXPECT_NEAR(gen.state().position_m, 0.010, 1e-6);
 }
