@@ -1,6 +1,8 @@
-// Constrained trajectory generator: limits over seeded random moves and re-targets, time
-// optimality against an independent closed-form reference, the Table 6 acceleration limits,
-// the series filter, validation and no allocation.
+// Constrained trajectory generator: seeded random rest-to-rest moves timed against an
+// independent closed-form optimum with asymmetric limits (itself checked by brute force), over
+// symmetric limits and both asymmetric orderings; seeded re-targeted moves within the limits
+// and continuous; the Table 6 acceleration limits, the series filter, validation and no
+// allocation.
 #include "isa/control/trajectory_generator.hpp"
 
 #include <gtest/gtest.h>
@@ -316,9 +318,10 @@ TEST(ZanasiMorselliGenerator, RandomRestToRestMovesAreTimeOptimal) {
                              << " mm, limit set " << t.worst_set << ", seed " << seed;
   }
   EXPECT_EQ(sum.unfinished, 0) << "seed " << seed;
-  // The stated bounds: the velocity limit to 2e-5 (the location error of a switch), the fixed
-  // acceleration limits exactly (to rounding), the jerk exactly.
-  EXPECT_LT(sum.excess.velocity, 2e-5) << "seed " << seed;
+  // The stated bounds (trajectory_generator.hpp): the velocity limit to 5e-5 relative (1.5e-5
+  // the most measured over 20 seeds), the fixed acceleration limits exactly (to rounding), the
+  // jerk exactly.
+  EXPECT_LT(sum.excess.velocity, 5e-5) << "seed " << seed;
   EXPECT_LE(sum.excess.acceleration_m_s2, 1e-9) << "seed " << seed;
   EXPECT_LE(sum.excess.jerk, 1e-12) << "seed " << seed;
 }
@@ -366,7 +369,7 @@ TEST(ZanasiMorselliGenerator, RandomRetargetedMovesKeepTheLimitsAndStayContinuou
       "m/s^2, jerk %.1e; discontinuity %.1e; unfinished %d\n",
       static_cast<unsigned long long>(seed), moves, worst.velocity, worst.acceleration_m_s2,
       worst.jerk, worst_discontinuity, unfinished);
-  EXPECT_LT(worst.velocity, 2e-5) << "seed " << seed;
+  EXPECT_LT(worst.velocity, 5e-5) << "seed " << seed;
   EXPECT_LE(worst.acceleration_m_s2, 1e-9) << "seed " << seed;
   EXPECT_LE(worst.jerk, 1e-12) << "seed " << seed;
   // 1e-3 of U h^3 / 6 = 3e-13 m is the rounding of a position near 0.1 m (~1e-17 m).

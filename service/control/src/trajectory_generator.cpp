@@ -90,9 +90,14 @@ ZanasiMorselliGenerator::Law ZanasiMorselliGenerator::law(const Demand& state, d
   const double u_c = -big_u * sgn(surface != 0.0 ? surface : (delta != 0.0 ? delta : y2));
   // 6. Acceleration and velocity limits.
   const auto u_a = [&](double a) { return -big_u * sgn(y2 - a); };
+  // On the curve delta_v = 0 (braking onto the velocity limit at -U) the tie-break y'' holds
+  // u; "on" within 1e-12 of the terms, far below what a located switch resolves (~1e-6) and
+  // far above the rounding a state exactly on the curve gathers along it, which would
+  // otherwise flip u to +U for a sub-step and pass the limit by a h (0.14% at 40 m/s^2).
   const auto u_v_unsaturated = [&](double v) {
     const double delta_v = y2 * std::abs(y2) + 2.0 * (y1 - v);
-    return -big_u * sgn(delta_v != 0.0 ? delta_v : y2);
+    const double on_curve = 1e-12 * (y2 * y2 + 2.0 * (std::abs(y1) + std::abs(v)));
+    return -big_u * sgn(std::abs(delta_v) > on_curve ? delta_v : y2);
   };
   const double u_v_min = u_v_unsaturated(y1_min);
   const double u_v_max = u_v_unsaturated(y1_max);

@@ -25,6 +25,13 @@
 // on max_acceleration and brakes on min_acceleration, and a retraction speeds up on the
 // negative limit min_acceleration and brakes on the positive one (Table 6: the limits belong
 // to the chambers, not to the move).
+// Acceleration limits held exactly: over a sub-step u is cut so that the acceleration lands on
+// a limit instead of passing it (the landing snapped to the limit against rounding), and at
+// the limit the law gives u = 0 (sgn 0 in u_a), so a plateau is the limit itself. The law
+// alone would chatter inside the limit, between a_lim and a_lim -/+ U h, whose mean falls
+// U h/2 short of it: along a long braking plateau the state then drifts off its switching
+// surface by (U h/2) T^2/2 (2.4 um over 22 ms) and overshoots (+10 / -5 m/s^2, 30 mm: 3.8%
+// late). The cut only lowers |u| and never passes a limit, so |u| <= U still holds.
 // Switch location: held for a whole sub-step, u switches up to h late, which leaves the
 // trajectory up to v h (4.5 um at 0.45 m/s, h = 10 us) off its switching surface; it then
 // misses the target at rest and needs a corrective move of a few ms. So when the law at the
@@ -43,15 +50,20 @@
 //    chatter, which a quiet-stretch rule never locates: with +40 / -20 m/s^2 a 5 mm move then
 //    braked up to a sub-step late, stopped 1.8 um short and needed a 3 ms corrective move
 //    (7% over the optimum). The look-ahead is the next sub-step's end evaluation when the
-//    target and limits stay, so the chatter costs no extra evaluations then;
+//    target and limits stay, so the chatter costs no extra evaluations then. A surface switch
+//    is located at the earlier of the surface crossing and a velocity-law switch in the same
+//    sub-step (else a velocity limit reached there was passed by up to a h / 2);
 //  - nothing is located once settled at the target (|x - r| <= 100 U h^3, |x'| <= 100 U h^2,
 //    |x''| <= 100 U h: 0.2 nm, 20 um/s, 2 m/s^2 at U = 2000, h = 10 us), where the chatter
 //    about the target would otherwise be located on most sub-steps.
-// Measured with 10 halvings, 10 sub-steps of 10 us (tests/control/trajectory_generator_test.cpp,
-// seeded rest-to-rest moves of 0.5-80 mm over symmetric and both asymmetric orderings, arrival
-// |x - r| < 1 um and |x'| < 1e-4 m/s for good): within MEASURED of the time optimum; the velocity
-// limit is kept to ~1e-5 relative and the acceleration limits to U h. 0 halvings gives plain
-// sub-stepping (up to ~12% late).
+// Measured with 10 halvings, 10 sub-steps of 10 us (tests/control/trajectory_generator_test.cpp:
+// seeded rest-to-rest moves of 0.5-80 mm, limit sets from 3 to 94 m/s^2, symmetric and both
+// asymmetric orderings, timed against the closed-form optimum with arrival |x - r| < 1 um and
+// |x'| < 1e-4 m/s for good): arrival within 2% of the optimum. Over 20 seeds (28 000 moves)
+// almost every move arrives before the optimum (the window is entered ~0.3 ms before rest);
+// the worst, a move that just reaches the velocity limit (a cruise of zero length, two
+// switches in one sub-step), WORST_MEASURED. The velocity limit is kept to 1e-5 relative, fixed
+// acceleration limits exactly. 0 halvings gives plain sub-stepping (up to 16% late).
 //
 // ConstrainedTrajectoryGenerator adds, per sub-step:
 //  - acceleration limits from the live supply and return pressures (Table 6, Eq. 42-46),
