@@ -138,6 +138,17 @@ bool ZanasiMorselliGenerator::settled(const Demand& s, double target_m, double j
          std::abs(s.position_m - target_m) <= band * h * h;
 }
 
+bool ZanasiMorselliGenerator::agrees(Switch kind, const Law& before, const Law& l) {
+  // A surface crossing may come with a velocity-limit switch in the same sub-step; the
+  // earlier counts.
+  const bool same_velocity_law = l.velocity_signature == before.velocity_signature;
+  if (kind == Switch::kSurface) {
+    return l.position_jerk_m_s3 == before.position_jerk_m_s3 && same_velocity_law;
+  }
+  if (kind == Switch::kVelocityLimit) return same_velocity_law;
+  return l.jerk_m_s3 == before.jerk_m_s3;
+}
+
 const Demand& ZanasiMorselliGenerator::substep(double target_m, const MotionLimits& limits,
                                                double h) {
   const bool reuse = cached_ && target_m == cached_target_m_ && limits == cached_limits_;
@@ -149,23 +160,13 @@ const Demand& ZanasiMorselliGenerator::substep(double target_m, const MotionLimi
   // The law switched inside the sub-step: locate the instant to h / 2^n, hold u up to it and
   // the new u after it (see the header for which switches are located).
   const Switch kind = switch_between(start, end);
-  // Whether the law at another state still agrees with `start` in what switched. A surface
-  // crossing may come with a velocity-limit switch in the same sub-step; the earlier counts.
-  const auto unchanged = [&](const Law& l) {
-    const bool same_velocity_law = l.velocity_signature == start.velocity_signature;
-    if (kind == Switch::kSurface) {
-      return l.position_jerk_m_s3 == start.position_jerk_m_s3 && same_velocity_law;
-    }
-    if (kind == Switch::kVelocityLimit) return same_velocity_law;
-    return l.jerk_m_s3 == start.jerk_m_s3;
-  };
   bool locate = false;
   if (refinement_ > 0 && kind != Switch::kNone && !settled(next, target_m, limits.jerk_m_s3, h)) {
     if (kind == Switch::kSurface) {
       ahead_law_ = law(advance(next, end.jerk_m_s3, h, limits), target_m, limits);
       ahead_cached_ = true;
       ahead_h_s_ = h;
-      locate = !unchanged(ahead_law_);
+      locate = !agrees(kind, start, ahead_law_);
     } else {
       locate = quiet_[limit_index(kind)] >= kQuietSubsteps;
     }
@@ -174,23 +175,42 @@ const Demand& ZanasiMorselliGenerator::substep(double target_m, const MotionLimi
     int& quiet = quiet_[limit_index(limit)];
     quiet = limit == kind ? 0 : std::min(quiet + 1, kQuietSubsteps);
   }
-  if (locate) {
-    const double held_jerk = next.jerk_m_s3;  // u as held over the sub-step (perhaps cut)
+  // Bisection for the instant within `span` from `from`, with `u` held, where the law stops
+  // agreeing with `before` in what switched (`what`).
+  const auto locate_in = [&](const Demand& from, double u, double span, Switch what,
+                             const Law& before) {
     double held = 0.0;
-    double switched = h;
+    double switched = span;
     for (int i = 0; i < refinement_; ++i) {
       const double mid = 0.5 * (held + switched);
-      if (unchanged(law(integrate(state_, held_jerk, mid), target_m, limits))) {
+      if (agrees(what, before, law(integrate(from, u, mid), target_m, limits))) {
         held = mid;
       } else {
         switched = mid;
       }
     }
+    return switched;
+  };
+  if (locate) {
+    const double switched = locate_in(state_, next.jerk_m_s3, h, kind, start);
     if (switched < h) {  // else the cut u held to the end (the limit is reached there)
-      const Demand at_switch = integrate(state_, held_jerk, switched);
-      next = advance(at_switch, law(at_switch, target_m, limits).jerk_m_s3, h - switched, limits);
+      const Demand at_switch = integrate(state_, next.jerk_m_s3, switched);
+      const Law there = law(at_switch, target_m, limits);
+      next = advance(at_switch, there.jerk_m_s3, h - switched, limits);
       end = law(next, target_m, limits);
       ahead_cached_ = false;
+      // A velocity limit reached and left in the same sub-step (a cruise of zero length: the
+      // move just reaches the limit): the surface crossing is located too.
+      if (kind == Switch::kVelocityLimit && switch_between(there, end) == Switch::kSurface) {
+        const double left = h - switched;
+        const double crossed = locate_in(at_switch, next.jerk_m_s3, left, Switch::kSurface, there);
+        if (crossed < left) {
+          const Demand at_crossing = integrate(at_switch, next.jerk_m_s3, crossed);
+          next = advance(at_crossing, law(at_crossing, target_m, limits).jerk_m_s3, left - crossed,
+                         limits);
+          end = law(next, target_m, limits);
+        }
+      }
     }
   }
   state_ = next;

@@ -161,6 +161,8 @@ class ZanasiMorselliGenerator {
   // What switched between two evaluations of the law, in this order of precedence.
   enum class Switch { kNone, kSurface, kVelocityLimit, kAccelerationLimit };
   static Switch switch_between(const Law& before, const Law& after);
+  // Whether `l` still agrees with `before` in what switched (`kind`).
+  static bool agrees(Switch kind, const Law& before, const Law& l);
   static int limit_index(Switch limit) { return limit == Switch::kVelocityLimit ? 0 : 1; }
   // Within kSettledBand sub-steps' worth of jerk (U h, U h^2, U h^3) of rest at the target.
   static constexpr double kSettledBand = 100.0;
