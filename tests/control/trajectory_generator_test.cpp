@@ -318,8 +318,8 @@ TEST(ZanasiMorselliGenerator, RandomRestToRestMovesAreTimeOptimal) {
                              << " mm, limit set " << t.worst_set << ", seed " << seed;
   }
   EXPECT_EQ(sum.unfinished, 0) << "seed " << seed;
-  // The stated bounds (trajectory_generator.hpp): the velocity limit to 5e-5 relative (1.5e-5
-  // the most measured over 20 seeds), the fixed acceleration limits exactly (to rounding), the
+  // The stated bounds (trajectory_generator.hpp): the velocity limit to 5e-5 relative (9e-6 the
+  // most measured over 20 seeds), the fixed acceleration limits exactly (to rounding), the
   // jerk exactly.
   EXPECT_LT(sum.excess.velocity, 5e-5) << "seed " << seed;
   EXPECT_LE(sum.excess.acceleration_m_s2, 1e-9) << "seed " << seed;

@@ -38,10 +38,10 @@
 // end of a sub-step differs from the u held over it, the switching instant inside the
 // sub-step may be located by bisection (switch_refinement_iterations halvings of h, the law
 // evaluated on the exactly integrated state) and the sub-step integrated exactly in two
-// pieces; a sub-step is split at most once. A switch is classified by its cause: a switching
-// surface crossed (u_c changed); else a velocity limit approached; else an acceleration limit
-// reached. Along a surface or a limit the law chatters (u flips every one to three sub-steps,
-// +/-U h in acceleration), and locating every flip would cost ten evaluations per sub-step:
+// pieces. A switch is classified by its cause: a switching surface crossed (u_c changed);
+// else a velocity limit approached; else an acceleration limit reached. Along a surface or a
+// limit the law chatters (u flips every one to three sub-steps), and locating every flip
+// would cost ten evaluations per sub-step:
 //  - a limit switch is located when it is the first of its kind for 8 sub-steps: reaching a
 //    limit is a switch out of a quiet stretch;
 //  - a surface switch is located when the law, looking one sub-step ahead with the new u, has
@@ -52,18 +52,20 @@
 //    (7% over the optimum). The look-ahead is the next sub-step's end evaluation when the
 //    target and limits stay, so the chatter costs no extra evaluations then. A surface switch
 //    is located at the earlier of the surface crossing and a velocity-law switch in the same
-//    sub-step (else a velocity limit reached there was passed by up to a h / 2);
+//    sub-step (else a velocity limit reached there was passed by up to a h / 2). A sub-step is
+//    split once, or twice when a velocity limit is reached and left in it (a cruise of zero
+//    length: the move just reaches the limit; else it brakes up to a sub-step late, 1.6%);
 //  - nothing is located once settled at the target (|x - r| <= 100 U h^3, |x'| <= 100 U h^2,
 //    |x''| <= 100 U h: 0.2 nm, 20 um/s, 2 m/s^2 at U = 2000, h = 10 us), where the chatter
 //    about the target would otherwise be located on most sub-steps.
 // Measured with 10 halvings, 10 sub-steps of 10 us (tests/control/trajectory_generator_test.cpp:
-// seeded rest-to-rest moves of 0.5-80 mm, limit sets from 3 to 94 m/s^2, symmetric and both
-// asymmetric orderings, timed against the closed-form optimum with arrival |x - r| < 1 um and
-// |x'| < 1e-4 m/s for good): arrival within 2% of the optimum. Over 20 seeds (28 000 moves)
-// almost every move arrives before the optimum (the window is entered ~0.3 ms before rest);
-// the worst, a move that just reaches the velocity limit (a cruise of zero length, two
-// switches in one sub-step), WORST_MEASURED. The velocity limit is kept to 1e-5 relative, fixed
-// acceleration limits exactly. 0 halvings gives plain sub-stepping (up to 16% late).
+// seeded rest-to-rest moves of 0.5-80 mm, nine limit sets from 3 to 94 m/s^2, symmetric and
+// both asymmetric orderings, timed against the closed-form optimum, arrival |x - r| < 1 um
+// and |x'| < 1e-4 m/s for good): over 20 seeds (28 000 moves) the worst arrival is at 0.9991
+// of the optimum with the accelerating limit larger, 0.9996 with it smaller, 0.9993 with
+// symmetric limits (the window is entered a little before rest), where the tests require
+// 1.02; the velocity limit is kept to 1e-5 relative, fixed acceleration limits exactly.
+// 0 halvings gives plain sub-stepping (up to 16% late).
 //
 // ConstrainedTrajectoryGenerator adds, per sub-step:
 //  - acceleration limits from the live supply and return pressures (Table 6, Eq. 42-46),
