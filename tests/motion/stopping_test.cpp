@@ -75,9 +75,10 @@ TEST(BrakeProfile, CruiseBrakeMatchesTheClosedForm) {
   EXPECT_NEAR(brake.end().position_m, 0.02 - 0.01 * std::sqrt(0.01 / kJerk), 1e-12);
 }
 
-TEST(BrakeProfile, TheTrajectoryGeneratorSentToTheRestPositionOvershootsIt) {
-  // Why STOP does not use the generator: sent to the brake's rest position with the brake's
-  // limits, it passes it and comes back.
+TEST(BrakeProfile, TheTrajectoryGeneratorSentToTheRestPositionStopsThere) {
+  // Sent to the brake's rest position with the brake's limits, the generator used to pass it by
+  // 0.25 mm and come back (its braking plateau chattered inside the limit, U h / 2 short of
+  // it); with its acceleration limits held exactly (issue 11) it stops there.
   const control::NominalModel model(plant::default_plant_params());
   control::ConstrainedTrajectoryGenerator generator(model, {});
   generator.reset(control::Demand{0.03, 0.45, 0.0, 0.0});
@@ -89,8 +90,9 @@ TEST(BrakeProfile, TheTrajectoryGeneratorSentToTheRestPositionOvershootsIt) {
   for (int k = 0; k < 10000; ++k) {
     furthest = std::max(furthest, generator.step(rest, 200e5, 1e5, 1e-4).generator.position_m);
   }
-  std::printf("generator overshoot of the rest position: %.0f um\n", (furthest - rest) * 1e6);
-  EXPECT_GT(furthest - rest, 10e-6);
+  std::printf("generator overshoot of the rest position: %.4f um\n", (furthest - rest) * 1e6);
+  EXPECT_LT(furthest - rest, 1e-7);
+  EXPECT_NEAR(generator.output().generator.position_m, rest, 1e-7);
 }
 
 }  // namespace

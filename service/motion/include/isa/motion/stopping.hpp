@@ -10,9 +10,10 @@
 // When the brake is already too hard to stop without reversing (a0 < 0 and v0 < a0^2/(2J)),
 // the profile only takes the acceleration off; what is left is planned again from there.
 // Position, velocity and acceleration are continuous (from the demand it starts at), the jerk
-// is bang-bang as the trajectory generator's. Why not the trajectory generator itself: sent
-// to the rest position at these limits, it overshoots it and comes back (0.25 mm at 2 m/s^2
-// from 0.45 m/s; tests/motion), and a stop must never reverse.
+// is bang-bang as the trajectory generator's. The trajectory generator sent to the rest
+// position at these limits used to overshoot it and come back (0.25 mm at 2 m/s^2 from
+// 0.45 m/s) until its acceleration limits were held exactly (issue 11); it now stops there
+// (tests/motion), but a stop keeps this closed form, whose end is known when it starts.
 // RT-safe (closed form, no allocation).
 #pragma once
 
