@@ -24,6 +24,28 @@ Demand integrate(const Demand& s, double u, double h) {
       s.velocity_m_s + s.acceleration_m_s2 * h + u * h * h / 2.0, s.acceleration_m_s2 + u * h, u};
 }
 
+// Integration over dt with u held, kept from carrying the acceleration past a limit: u is cut
+// to land on the limit (within the jerk bound), and the landing is exact (the rounding of
+// a + u dt snapped to the limit), so that along a plateau the law sees the limit itself and
+// holds it with u = 0 rather than chattering inside it (see the header).
+Demand advance(const Demand& s, double u, double dt, const MotionLimits& l) {
+  if (!(dt > 0.0)) return s;
+  const double big_u = l.jerk_m_s3;
+  const double to_min = (l.min_acceleration_m_s2 - s.acceleration_m_s2) / dt;
+  const double to_max = (l.max_acceleration_m_s2 - s.acceleration_m_s2) / dt;
+  if (u < to_min && to_min <= big_u) {
+    Demand next = integrate(s, to_min, dt);
+    next.acceleration_m_s2 = l.min_acceleration_m_s2;
+    return next;
+  }
+  if (u > to_max && to_max >= -big_u) {
+    Demand next = integrate(s, to_max, dt);
+    next.acceleration_m_s2 = l.max_acceleration_m_s2;
+    return next;
+  }
+  return integrate(s, u, dt);
+}
+
 const ConstrainedTrajectoryGenerator::Params& validated(
     const ConstrainedTrajectoryGenerator::Params& params) {
   params.validate();
@@ -68,9 +90,14 @@ ZanasiMorselliGenerator::Law ZanasiMorselliGenerator::law(const Demand& state, d
   const double u_c = -big_u * sgn(surface != 0.0 ? surface : (delta != 0.0 ? delta : y2));
   // 6. Acceleration and velocity limits.
   const auto u_a = [&](double a) { return -big_u * sgn(y2 - a); };
+  // On the curve delta_v = 0 (braking onto the velocity limit at -U) the tie-break y'' holds
+  // u; "on" within 1e-12 of the terms, far below what a located switch resolves (~1e-6) and
+  // far above the rounding a state exactly on the curve gathers along it, which would
+  // otherwise flip u to +U for a sub-step and pass the limit by a h (0.14% at 40 m/s^2).
   const auto u_v_unsaturated = [&](double v) {
     const double delta_v = y2 * std::abs(y2) + 2.0 * (y1 - v);
-    return -big_u * sgn(delta_v != 0.0 ? delta_v : y2);
+    const double on_curve = 1e-12 * (y2 * y2 + 2.0 * (std::abs(y1) + std::abs(v)));
+    return -big_u * sgn(std::abs(delta_v) > on_curve ? delta_v : y2);
   };
   const double u_v_min = u_v_unsaturated(y1_min);
   const double u_v_max = u_v_unsaturated(y1_max);
@@ -92,48 +119,99 @@ void ZanasiMorselliGenerator::reset(const Demand& state) {
   state_ = state;
   state_.jerk_m_s3 = 0.0;
   cached_ = false;
-  quiet_ = {kQuietSubsteps, kQuietSubsteps, kQuietSubsteps};
+  ahead_cached_ = false;
+  quiet_ = {kQuietSubsteps, kQuietSubsteps};
+}
+
+ZanasiMorselliGenerator::Switch ZanasiMorselliGenerator::switch_between(const Law& before,
+                                                                        const Law& after) {
+  if (after.position_jerk_m_s3 != before.position_jerk_m_s3) return Switch::kSurface;
+  if (after.jerk_m_s3 == before.jerk_m_s3) return Switch::kNone;
+  return after.velocity_signature != before.velocity_signature ? Switch::kVelocityLimit
+                                                               : Switch::kAccelerationLimit;
+}
+
+bool ZanasiMorselliGenerator::settled(const Demand& s, double target_m, double jerk_m_s3,
+                                      double h) {
+  const double band = kSettledBand * jerk_m_s3 * h;
+  return std::abs(s.acceleration_m_s2) <= band && std::abs(s.velocity_m_s) <= band * h &&
+         std::abs(s.position_m - target_m) <= band * h * h;
+}
+
+bool ZanasiMorselliGenerator::agrees(Switch kind, const Law& before, const Law& l) {
+  // A surface crossing may come with a velocity-limit switch in the same sub-step; the
+  // earlier counts.
+  const bool same_velocity_law = l.velocity_signature == before.velocity_signature;
+  if (kind == Switch::kSurface) {
+    return l.position_jerk_m_s3 == before.position_jerk_m_s3 && same_velocity_law;
+  }
+  if (kind == Switch::kVelocityLimit) return same_velocity_law;
+  return l.jerk_m_s3 == before.jerk_m_s3;
 }
 
 const Demand& ZanasiMorselliGenerator::substep(double target_m, const MotionLimits& limits,
                                                double h) {
   const bool reuse = cached_ && target_m == cached_target_m_ && limits == cached_limits_;
   const Law start = reuse ? cached_law_ : law(state_, target_m, limits);
-  Demand next = integrate(state_, start.jerk_m_s3, h);
-  Law end = law(next, target_m, limits);
+  Demand next = advance(state_, start.jerk_m_s3, h, limits);
+  // The look-ahead of the previous sub-step is this one's end when nothing changed since.
+  Law end = reuse && ahead_cached_ && ahead_h_s_ == h ? ahead_law_ : law(next, target_m, limits);
+  ahead_cached_ = false;
   // The law switched inside the sub-step: locate the instant to h / 2^n, hold u up to it and
-  // the new u after it. The switch is classified by its cause, in this order: the position law
-  // u_c (a switching surface crossed), the velocity law (a velocity limit approached), else
-  // the acceleration bound. Along a surface or a limit the law chatters (u flips every few
-  // sub-steps, +/-U h in acceleration): only the first switch of a kind after kQuietSubsteps
-  // without one is located, so the chatter costs no extra evaluations.
-  int kind = -1;
-  if (end.position_jerk_m_s3 != start.position_jerk_m_s3) {
-    kind = 0;
-  } else if (end.jerk_m_s3 != start.jerk_m_s3) {
-    kind = end.velocity_signature != start.velocity_signature ? 1 : 2;
+  // the new u after it (see the header for which switches are located).
+  const Switch kind = switch_between(start, end);
+  bool locate = false;
+  if (refinement_ > 0 && kind != Switch::kNone && !settled(next, target_m, limits.jerk_m_s3, h)) {
+    if (kind == Switch::kSurface) {
+      ahead_law_ = law(advance(next, end.jerk_m_s3, h, limits), target_m, limits);
+      ahead_cached_ = true;
+      ahead_h_s_ = h;
+      locate = !agrees(kind, start, ahead_law_);
+    } else {
+      locate = quiet_[limit_index(kind)] >= kQuietSubsteps;
+    }
   }
-  const bool locate = refinement_ > 0 && kind >= 0 && quiet_[kind] >= kQuietSubsteps;
-  for (int k = 0; k < 3; ++k) quiet_[k] = k == kind ? 0 : std::min(quiet_[k] + 1, kQuietSubsteps);
-  if (locate) {
-    const auto unchanged = [&](const Law& l) {
-      if (kind == 0) return l.position_jerk_m_s3 == start.position_jerk_m_s3;
-      if (kind == 1) return l.velocity_signature == start.velocity_signature;
-      return l.jerk_m_s3 == start.jerk_m_s3;
-    };
+  for (const Switch limit : {Switch::kVelocityLimit, Switch::kAccelerationLimit}) {
+    int& quiet = quiet_[limit_index(limit)];
+    quiet = limit == kind ? 0 : std::min(quiet + 1, kQuietSubsteps);
+  }
+  // Bisection for the instant within `span` from `from`, with `u` held, where the law stops
+  // agreeing with `before` in what switched (`what`).
+  const auto locate_in = [&](const Demand& from, double u, double span, Switch what,
+                             const Law& before) {
     double held = 0.0;
-    double switched = h;
+    double switched = span;
     for (int i = 0; i < refinement_; ++i) {
       const double mid = 0.5 * (held + switched);
-      if (unchanged(law(integrate(state_, start.jerk_m_s3, mid), target_m, limits))) {
+      if (agrees(what, before, law(integrate(from, u, mid), target_m, limits))) {
         held = mid;
       } else {
         switched = mid;
       }
     }
-    const Demand at_switch = integrate(state_, start.jerk_m_s3, switched);
-    next = integrate(at_switch, law(at_switch, target_m, limits).jerk_m_s3, h - switched);
-    end = law(next, target_m, limits);
+    return switched;
+  };
+  if (locate) {
+    const double switched = locate_in(state_, next.jerk_m_s3, h, kind, start);
+    if (switched < h) {  // else the cut u held to the end (the limit is reached there)
+      const Demand at_switch = integrate(state_, next.jerk_m_s3, switched);
+      const Law there = law(at_switch, target_m, limits);
+      next = advance(at_switch, there.jerk_m_s3, h - switched, limits);
+      end = law(next, target_m, limits);
+      ahead_cached_ = false;
+      // A velocity limit reached and left in the same sub-step (a cruise of zero length: the
+      // move just reaches the limit): the surface crossing is located too.
+      if (kind == Switch::kVelocityLimit && switch_between(there, end) == Switch::kSurface) {
+        const double left = h - switched;
+        const double crossed = locate_in(at_switch, next.jerk_m_s3, left, Switch::kSurface, there);
+        if (crossed < left) {
+          const Demand at_crossing = integrate(at_switch, next.jerk_m_s3, crossed);
+          next = advance(at_crossing, law(at_crossing, target_m, limits).jerk_m_s3, left - crossed,
+                         limits);
+          end = law(next, target_m, limits);
+        }
+      }
+    }
   }
   state_ = next;
   cached_ = true;
