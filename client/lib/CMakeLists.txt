@@ -3,6 +3,7 @@
 # and a telemetry subscription. isactl and isa-record are built on it.
 isa_add_library(client
   SOURCES
+    src/all_stop.cpp
     src/client.cpp
     src/errors.cpp
     src/identity.cpp

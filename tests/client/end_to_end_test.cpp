@@ -163,7 +163,7 @@ TEST_F(EndToEnd, NoServiceTimesOut) {
 TEST_F(EndToEnd, UsageErrorsNameTheFlag) {
   const Completed r = isactl({"--actuator", id(), "move", "--to-mm", "nan"});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("--to-mm = nan"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--to-mm = \"nan\""), std::string::npos) << r.err;
   EXPECT_EQ(isactl({"move"}).exit_code, 2);  // --to-mm is required
 }
 

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdio>
+#include <mutex>
 
 #include "fake_service.hpp"
 #include "isa/client/client.hpp"
@@ -189,7 +191,7 @@ TEST_F(ClientRequests, ClaimAcceptedAndRejectedWithTheOwnersName) {
     }
     s.owner_client_id = owner;
     std::snprintf(s.owner_name, sizeof s.owner_name, "first");
-    return s;
+    return std::vector{s};
   });
   service.publish_status(kActuator);
   isa::client::Client first(domain_, "first");
@@ -202,6 +204,92 @@ TEST_F(ClientRequests, ClaimAcceptedAndRejectedWithTheOwnersName) {
   EXPECT_EQ(refused.reason, "owned by first");
   EXPECT_EQ(refused.owner_client_id, first.client_id());
   EXPECT_EQ(first.claim(kActuator, 5s).code, isa_v2_RESULT_ACCEPTED);  // idempotent
+}
+
+TEST_F(ClientRequests, ReleaseIsAnsweredOnlyByTheAnswerToIt) {
+  // Issue 10 item 11: a non-owner's release. The fake first writes an older status (another
+  // client owns it, after that client's own request), then, 50 ms later, the answer to ours:
+  // REJECTED_NOT_OWNER. The older one must not be taken for the answer.
+  FakeService service(domain_, nullptr, nullptr, [&](const isa_v2_OwnershipRequest& request) {
+    isa_v2_OwnershipStatus older{};
+    older.actuator_id = request.actuator_id;
+    older.owner_client_id = kOtherClient;
+    older.last_client_id = kOtherClient;
+    older.last_request_id = 7;
+    older.last_code = isa_v2_RESULT_ACCEPTED;
+    isa_v2_OwnershipStatus answer = older;
+    answer.last_client_id = request.client_id;
+    answer.last_request_id = request.request_id;
+    answer.last_code = isa_v2_RESULT_REJECTED_NOT_OWNER;
+    std::snprintf(answer.last_reason, sizeof answer.last_reason, "owned by another");
+    return std::vector{older, answer};
+  });
+  service.publish_status(kActuator);
+  isa::client::Client client(domain_, "not-the-owner");
+  const isa::client::OwnershipResult released = client.release(kActuator, 5s);
+  EXPECT_EQ(released.code, isa_v2_RESULT_REJECTED_NOT_OWNER) << released.reason;
+  EXPECT_EQ(released.reason, "owned by another");
+  EXPECT_EQ(released.owner_client_id, kOtherClient);
+}
+
+isa_v2_AllStopResult stopped(const isa_v2_AllStop& stop, std::uint32_t actuator_id,
+                             std::uint64_t client_id) {
+  isa_v2_AllStopResult r{};
+  r.actuator_id = actuator_id;
+  r.client_id = client_id;
+  r.request_id = stop.request_id;
+  r.code = isa_v2_RESULT_ACCEPTED;
+  r.state_before = isa_v2_STATE_ACTIVE;
+  r.state_after = isa_v2_STATE_STOPPING;
+  return r;
+}
+
+TEST_F(ClientRequests, AllStopCollectsAnAnswerPerActuator) {
+  // Two actuators; every all-stop is also answered for another client (to be ignored).
+  std::vector<std::uint32_t> addressed;
+  std::mutex mutex;
+  FakeService service(domain_, nullptr, nullptr, nullptr, [&](const isa_v2_AllStop& stop) {
+    std::lock_guard lock(mutex);
+    addressed.push_back(stop.actuator_id);
+    std::vector<isa_v2_AllStopResult> answers{stopped(stop, kActuator, kOtherClient)};
+    for (const std::uint32_t id : {kActuator, kActuator + 1})
+      if (stop.actuator_id == isa_v2_ALL_ACTUATORS || stop.actuator_id == id)
+        answers.push_back(stopped(stop, id, stop.client_id));
+    return answers;
+  });
+  service.publish_status(kActuator);
+  service.publish_status(kActuator + 1);
+  isa::client::Client client(domain_, "operator");
+  const std::vector<isa::client::AllStopResult> all = client.all_stop(isa_v2_ALL_ACTUATORS, 5s);
+  ASSERT_EQ(all.size(), 2u);
+  EXPECT_NE(all[0].actuator_id, all[1].actuator_id);
+  for (const isa::client::AllStopResult& r : all) {
+    EXPECT_EQ(r.code, isa_v2_RESULT_ACCEPTED);
+    EXPECT_EQ(r.state_after, isa_v2_STATE_STOPPING);
+  }
+  const std::vector<isa::client::AllStopResult> one = client.all_stop(kActuator + 1, 5s);
+  ASSERT_EQ(one.size(), 1u);
+  EXPECT_EQ(one[0].actuator_id, kActuator + 1);
+  std::lock_guard lock(mutex);
+  EXPECT_EQ(addressed, (std::vector<std::uint32_t>{isa_v2_ALL_ACTUATORS, kActuator + 1}));
+}
+
+TEST_F(ClientRequests, TwoServicesPublishingOneIdAreSeen) {
+  FakeService first(domain_, nullptr, nullptr, nullptr);
+  FakeService second(domain_, nullptr, nullptr, nullptr);
+  isa::client::Client client(domain_, "observer");
+  std::vector<isa::client::ActuatorInfo> seen;
+  const auto deadline = std::chrono::steady_clock::now() + 5s;
+  do {  // both publish again and again, as services do (every 0.5 s, each at its own phase)
+    first.publish_status(kActuator, 11);
+    client.discover(200ms, 100ms);
+    second.publish_status(kActuator, 22);
+    seen = client.discover(200ms, 100ms);
+  } while ((seen.empty() || seen[0].other_publishers.empty()) &&
+           std::chrono::steady_clock::now() < deadline);
+  ASSERT_EQ(seen.size(), 1u);
+  ASSERT_EQ(seen[0].other_publishers.size(), 1u);
+  EXPECT_NE(seen[0].other_publishers[0].service_instance_id, seen[0].status.service_instance_id);
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "arguments.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -8,11 +9,21 @@ namespace isactl {
 
 namespace {
 
+namespace ranges = isa::idl::ranges;
+
+std::string shown(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g", value);
+  return text;
+}
+
 [[noreturn]] void reject(std::string_view flag, double value, std::string_view allowed) {
-  char text[192];
-  std::snprintf(text, sizeof text, "%.*s = %.9g is outside %.*s", static_cast<int>(flag.size()),
-                flag.data(), value, static_cast<int>(allowed.size()), allowed.data());
-  throw UsageError(text);
+  throw UsageError(std::string(flag) + " = " + shown(value) + " is outside " +
+                   std::string(allowed));
+}
+
+std::string interval(double min, double max, std::string_view unit) {
+  return "[" + shown(min) + ", " + shown(max) + "]" + (unit.empty() ? "" : " ") + std::string(unit);
 }
 
 void require_finite(std::string_view flag, double value) {
@@ -25,6 +36,15 @@ void require_positive(std::string_view flag, double value, std::string_view allo
 }
 
 }  // namespace
+
+double number_of(std::string_view flag, std::string_view text) {
+  double value = 0.0;
+  const char* end = text.data() + text.size();
+  const auto [stop, error] = std::from_chars(text.data(), end, value);
+  if (text.empty() || error != std::errc() || stop != end || !std::isfinite(value))
+    throw UsageError(std::string(flag) + " = \"" + std::string(text) + "\" is not a finite number");
+  return value;
+}
 
 double position_m_from_mm(std::string_view flag, double mm) {
   require_finite(flag, mm);
@@ -47,14 +67,21 @@ double positive_hz(std::string_view flag, double hz) {
   return hz;
 }
 
-double rad_s_from_hz(std::string_view flag, double hz) {
-  return 2.0 * std::numbers::pi * positive_hz(flag, hz);
+double lambda_rad_s_from_hz(std::string_view flag, double hz) {
+  constexpr double kRadPerHz = 2.0 * std::numbers::pi;
+  const ranges::Range range = ranges::kSmcLambda_rad_s;
+  require_finite(flag, hz);
+  if (!range.contains(hz * kRadPerHz))
+    reject(flag, hz, interval(range.min / kRadPerHz, range.max / kRadPerHz, "Hz"));
+  return hz * kRadPerHz;
 }
 
-double rad_from_deg(std::string_view flag, double deg) {
+double rad_from_deg(std::string_view flag, double deg, ranges::Range range_rad) {
+  constexpr double kRadPerDeg = std::numbers::pi / 180.0;
   require_finite(flag, deg);
-  if (!(deg > 0.0 && deg < 180.0)) reject(flag, deg, "(0, 180) deg");
-  return deg * std::numbers::pi / 180.0;
+  if (!range_rad.contains(deg * kRadPerDeg))
+    reject(flag, deg, interval(range_rad.min / kRadPerDeg, range_rad.max / kRadPerDeg, "deg"));
+  return deg * kRadPerDeg;
 }
 
 double non_negative_s(std::string_view flag, double s) {
@@ -63,17 +90,28 @@ double non_negative_s(std::string_view flag, double s) {
   return s;
 }
 
-double finite(std::string_view flag, double value) {
+double positive_s_below(std::string_view flag, double s, double max_s) {
+  require_finite(flag, s);
+  if (!(s > 0.0 && s < max_s)) reject(flag, s, "(0, " + shown(max_s) + ") s");
+  return s;
+}
+
+double within(std::string_view flag, double value, ranges::Range range, std::string_view unit) {
   require_finite(flag, value);
+  if (!range.contains(value)) reject(flag, value, interval(range.min, range.max, unit));
   return value;
 }
 
 std::uint32_t count_in(std::string_view flag, long long value, long long min, long long max) {
   if (value < min || value > max) {
-    const std::string allowed = "[" + std::to_string(min) + ", " + std::to_string(max) + "]";
-    reject(flag, static_cast<double>(value), allowed);
+    throw UsageError(std::string(flag) + " = " + std::to_string(value) + " is outside [" +
+                     std::to_string(min) + ", " + std::to_string(max) + "]");
   }
   return static_cast<std::uint32_t>(value);
+}
+
+std::uint32_t actuator_id_of(std::string_view flag, long long value) {
+  return count_in(flag, value, ranges::kActuatorIdMin, ranges::kActuatorIdMax);
 }
 
 }  // namespace isactl

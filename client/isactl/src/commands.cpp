@@ -17,11 +17,13 @@ namespace {
 using namespace std::chrono_literals;
 using isa::client::ActuatorInfo;
 
-// After the first actuator appears, how long list waits for more.
-constexpr auto kDiscoveryQuiet = 300ms;
+// After the last new actuator (or new publisher of one) appeared, how long list waits for more:
+// longer than the services' Status period (0.5 s), so that two services publishing one id
+// (keep-last 1: their Status replace each other in the reader) are both seen.
+constexpr auto kDiscoveryQuiet = 700ms;
 
 std::uint32_t actuator_of(const Context& context, const Step& step) {
-  if (!context.actuator) throw UsageError(step.name + ": --actuator <id> is required");
+  if (!context.actuator) throw UsageError("--actuator <id> is required by " + step.name);
   return *context.actuator;
 }
 
@@ -34,9 +36,9 @@ void print_line(const std::string& text) {
 
 // Prints the result; a rejection is an error: its code and reason go to stderr too.
 int report(const Context& context, const Step& step, std::uint32_t actuator_id,
-           const isa::client::RequestResult& result, JsonObject json, const std::string& text) {
+           const isa::client::RequestResult& result, const Json& json, const std::string& text) {
   if (context.json) {
-    print_line(json.str());
+    print_line(line_of(json));
   } else if (result.succeeded()) {
     print_line(text);
   }
@@ -64,6 +66,8 @@ int status(Context& context, std::uint32_t id) {
   ActuatorInfo info;
   info.status = context.client.require_actuator(id, context.timeout);
   info.ownership = context.client.ownership(id);
+  for (const ActuatorInfo& seen : context.client.actuators())
+    if (seen.status.actuator_id == id) info = seen;
   print(context.json ? status_json(info) + "\n" : status_text(info));
   return kExitOk;
 }
@@ -72,8 +76,9 @@ int ownership(Context& context, const Step& step, std::uint32_t id) {
   const bool claim = step.kind == StepKind::kClaim;
   const isa::client::OwnershipResult r = claim ? context.client.claim(id, context.timeout)
                                                : context.client.release(id, context.timeout);
-  JsonObject json = result_json(step.name, id, r);
-  json.unsigned_integer("owner_client_id", r.owner_client_id).text("owner", r.owner_name);
+  Json json = result_json(step.name, id, r);
+  json["owner_client_id"] = r.owner_client_id;
+  json["owner"] = r.owner_name;
   const std::string text =
       claim ? "claimed actuator " + std::to_string(id) + " as " + context.client.name()
             : "released actuator " + std::to_string(id);
@@ -83,9 +88,9 @@ int ownership(Context& context, const Step& step, std::uint32_t id) {
 int state_command(Context& context, const Step& step, std::uint32_t id) {
   const isa::client::StateCommandResult r =
       context.client.command(id, step.state_command, context.timeout);
-  JsonObject json = result_json(step.name, id, r);
-  json.text("state_before", isa::client::to_text(r.state_before))
-      .text("state_after", isa::client::to_text(r.state_after));
+  Json json = result_json(step.name, id, r);
+  json["state_before"] = isa::client::to_text(r.state_before);
+  json["state_after"] = isa::client::to_text(r.state_after);
   const std::string text = step.name + ": " + isa::client::to_text(r.state_before) + " -> " +
                            isa::client::to_text(r.state_after);
   return report(context, step, id, r, json, text);
@@ -111,13 +116,31 @@ int tune(Context& context, const Step& step, std::uint32_t id) {
   const isa_v2_Status status = context.client.require_actuator(id, context.timeout);
   const isa_v2_TuningRequest request = apply(step.tuning, isa::client::tuning_from(status));
   const isa::client::TuningResult r = context.client.tune(id, request, context.timeout);
-  JsonObject json = result_json(step.name, id, r);
-  json.text("controller", isa::client::to_text(request.controller_kind))
-      .text("demand_source", isa::client::to_text(request.demand_source))
-      .number("smc_lambda_rad_s", request.smc.lambda_rad_s);
+  Json json = result_json(step.name, id, r);
+  json["controller"] = isa::client::to_text(request.controller_kind);
+  json["demand_source"] = isa::client::to_text(request.demand_source);
+  json["smc_lambda_rad_s"] = request.smc.lambda_rad_s;
   return report(context, step, id, r, json,
                 "tune: accepted (" + isa::client::to_text(request.controller_kind) + ", " +
                     isa::client::to_text(request.demand_source) + ")");
+}
+
+// stop-all / estop: every answer printed; exit 0 when all are accepted, else 3 (rejected).
+int all_stop(Context& context, const Step& step) {
+  const std::uint32_t target =
+      step.name == "estop" ? actuator_of(context, step) : isa_v2_ALL_ACTUATORS;
+  int code = kExitOk;
+  for (const isa::client::AllStopResult& r : context.client.all_stop(target, context.timeout)) {
+    Json json = result_json(step.name, r.actuator_id, r);
+    json["state_before"] = isa::client::to_text(r.state_before);
+    json["state_after"] = isa::client::to_text(r.state_after);
+    const std::string text = step.name + ": actuator " + std::to_string(r.actuator_id) + " " +
+                             isa::client::to_text(r.state_before) + " -> " +
+                             isa::client::to_text(r.state_after) +
+                             (r.reason.empty() ? "" : " (" + r.reason + ")");
+    if (report(context, step, r.actuator_id, r, json, text) != kExitOk) code = kExitRejected;
+  }
+  return code;
 }
 
 }  // namespace
@@ -140,6 +163,8 @@ int execute(Context& context, const Step& step) {
     case StepKind::kMotion:
       actuator_of(context, step);
       return run_motion(context, step);
+    case StepKind::kAllStop:
+      return all_stop(context, step);
   }
   return kExitError;
 }

@@ -1,33 +1,21 @@
-// The little JSON isactl prints (--json): objects built key by key, in order.
+// The JSON isactl prints (--json), built with nlohmann-json: objects keep their keys in the
+// order they were set (ordered_json), one object per line.
 #pragma once
 
-#include <cstdint>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
-#include <string_view>
-#include <vector>
 
 namespace isactl {
 
-// A JSON string literal, escaped.
-std::string json_text(std::string_view text);
-// A JSON number (17 significant digits); NaN and Inf, which JSON lacks, as null.
-std::string json_number(double value);
-std::string json_array(const std::vector<std::string>& elements);
+using Json = nlohmann::ordered_json;
 
-class JsonObject {
- public:
-  JsonObject& text(std::string_view key, std::string_view value);
-  JsonObject& number(std::string_view key, double value);
-  JsonObject& number(std::string_view key, std::optional<double> value);  // nullopt: null
-  JsonObject& integer(std::string_view key, std::int64_t value);
-  JsonObject& unsigned_integer(std::string_view key, std::uint64_t value);
-  JsonObject& boolean(std::string_view key, bool value);
-  JsonObject& raw(std::string_view key, std::string_view json);  // an object or array
-  std::string str() const { return "{" + body_ + "}"; }
+// A number, or null where JSON has none (NaN, inf) or nothing was measured (nullopt).
+Json number_or_null(double value);
+Json number_or_null(std::optional<double> value);
 
- private:
-  std::string body_;
-};
+// One line of compact JSON; text that is not UTF-8 (a bounded IDL string cut mid-character)
+// is replaced, never thrown on.
+std::string line_of(const Json& json);
 
 }  // namespace isactl

@@ -32,6 +32,7 @@ void install_signal_handlers() {
   sigaction(SIGTERM, &action, nullptr);
 }
 
+// "isactl: <step>: <message>": the messages themselves carry no command prefix.
 int fail(int code, const std::string& step, const char* message) {
   std::fprintf(stderr, "isactl: %s%s%s\n", step.c_str(), step.empty() ? "" : ": ", message);
   return code;
@@ -67,18 +68,21 @@ int main(int argc, char** argv) {
       "isactl: command-line client of the ISA actuator service.\n"
       "Exit codes: 0 ok, 1 error, 2 usage, 3 rejected by the service, 4 timeout / no service,\n"
       "5 unknown actuator, 6 motion aborted, 130 interrupted."};
+  // The global flags may also come after the command (`isactl status --actuator 1`): every
+  // command passes the flags it does not know on to here.
+  app.fallthrough();
   dds_domainid_t domain = 0;
-  std::uint32_t actuator = 0;
-  double timeout_s = 5.0;
+  long long actuator = 0;
+  std::string timeout_s = "5";
   bool json = false;
   bool claim = false;
   app.add_option("--domain", domain, "DDS domain id of the service (its dds.domain_id)")
       ->check(CLI::Range(0u, 232u))
       ->capture_default_str();
-  CLI::Option* actuator_option =
-      app.add_option("--actuator", actuator, "actuator_id the command is for")
-          ->check(CLI::Range(1u, 0xffffffffu));
-  app.add_option("--timeout-s", timeout_s, "how long to wait for each answer from the service")
+  CLI::Option* actuator_option = app.add_option(
+      "--actuator", actuator, "actuator_id the command is for (1..2147483647, as the service's)");
+  app.add_option("--timeout-s", timeout_s,
+                 "how long to wait for each answer from the service [s], in (0, 3600)")
       ->capture_default_str();
   app.add_flag("--json", json, "machine-readable output (list, status, results, sweep, watch)");
   app.add_flag("--claim", claim, "claim command rights before the command(s), release after");
@@ -99,9 +103,11 @@ int main(int argc, char** argv) {
   }
 
   std::vector<Step> steps;
+  double timeout = 0.0;
+  std::optional<std::uint32_t> actuator_id;
   try {
-    if (!(timeout_s > 0.0 && timeout_s < 3600.0))
-      throw UsageError("--timeout-s = " + std::to_string(timeout_s) + " is outside (0, 3600) s");
+    timeout = positive_s_below("--timeout-s", number_of("--timeout-s", timeout_s), 3600.0);
+    if (actuator_option->count() > 0) actuator_id = actuator_id_of("--actuator", actuator);
     if (run->parsed()) {
       for (const std::string& text : step_texts) steps.push_back(parse_step(text));
     } else {
@@ -126,10 +132,9 @@ int main(int argc, char** argv) {
     isa::client::Client client(domain, isa::client::default_client_name("isactl"));
     Context context{
         .client = client,
-        .actuator =
-            actuator_option->count() > 0 ? std::optional<std::uint32_t>(actuator) : std::nullopt,
+        .actuator = actuator_id,
         .timeout = std::chrono::duration_cast<std::chrono::nanoseconds>(
-            std::chrono::duration<double>(timeout_s)),
+            std::chrono::duration<double>(timeout)),
         .json = json,
         .interrupted = g_interrupted,
     };

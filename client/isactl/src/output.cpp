@@ -23,50 +23,43 @@ std::uint64_t owner_id_of(const ActuatorInfo& info) {
   return info.ownership ? info.ownership->owner_client_id : info.status.owner_client_id;
 }
 
-JsonObject tuning_json(const isa_v2_Status& s) {
-  JsonObject smc;
-  smc.number("lambda_rad_s", s.smc.lambda_rad_s)
-      .number("eta_m_s3", s.smc.eta_m_s3)
-      .number("gain_bound", s.smc.gain_bound)
-      .number("g_factor", s.smc.g_factor);
-  JsonObject linear;
-  linear.number("damping_ratio", s.linear.damping_ratio)
-      .number("phase_margin_rad", s.linear.phase_margin_rad)
-      .boolean("dual_gain_compensation", s.linear.dual_gain_compensation);
-  JsonObject tuning;
-  tuning.text("controller", to_text(s.controller_kind))
-      .text("demand_source", to_text(s.demand_source))
-      .raw("smc", smc.str())
-      .raw("linear", linear.str());
-  return tuning;
+Json tuning_json(const isa_v2_Status& s) {
+  return {{"controller", to_text(s.controller_kind)},
+          {"demand_source", to_text(s.demand_source)},
+          {"smc",
+           {{"lambda_rad_s", s.smc.lambda_rad_s},
+            {"eta_m_s3", s.smc.eta_m_s3},
+            {"gain_bound", s.smc.gain_bound},
+            {"g_factor", s.smc.g_factor}}},
+          {"linear",
+           {{"damping_ratio", s.linear.damping_ratio},
+            {"phase_margin_rad", s.linear.phase_margin_rad},
+            {"dual_gain_compensation", static_cast<bool>(s.linear.dual_gain_compensation)}}}};
 }
 
-JsonObject loop_json(const isa_v2_LoopStatistics& l) {
-  JsonObject loop;
-  loop.integer("period_ns", l.period_ns)
-      .unsigned_integer("cycles", l.cycles)
-      .integer("wakeup_latency_p50_ns", l.wakeup_latency_p50_ns)
-      .integer("wakeup_latency_p99_ns", l.wakeup_latency_p99_ns)
-      .integer("wakeup_latency_max_ns", l.wakeup_latency_max_ns)
-      .integer("execution_time_p50_ns", l.execution_time_p50_ns)
-      .integer("execution_time_p99_ns", l.execution_time_p99_ns)
-      .integer("execution_time_max_ns", l.execution_time_max_ns)
-      .unsigned_integer("late_cycles", l.late_cycles)
-      .unsigned_integer("telemetry_drops", l.telemetry_drops);
-  return loop;
+Json loop_json(const isa_v2_LoopStatistics& l) {
+  return {{"period_ns", l.period_ns},
+          {"cycles", l.cycles},
+          {"wakeup_latency_p50_ns", l.wakeup_latency_p50_ns},
+          {"wakeup_latency_p99_ns", l.wakeup_latency_p99_ns},
+          {"wakeup_latency_max_ns", l.wakeup_latency_max_ns},
+          {"execution_time_p50_ns", l.execution_time_p50_ns},
+          {"execution_time_p99_ns", l.execution_time_p99_ns},
+          {"execution_time_max_ns", l.execution_time_max_ns},
+          {"late_cycles", l.late_cycles},
+          {"telemetry_drops", l.telemetry_drops}};
 }
 
-JsonObject summary_json(const ActuatorInfo& info) {
+Json summary_json(const ActuatorInfo& info) {
   const isa_v2_Status& s = info.status;
-  JsonObject o;
-  o.unsigned_integer("actuator_id", s.actuator_id)
-      .text("name", text_of(s.actuator_name))
-      .text("state", to_text(s.state))
-      .unsigned_integer("owner_client_id", owner_id_of(info))
-      .text("owner", owner_of(info))
-      .text("active_faults", isa::client::fault_text(s.active_faults))
-      .text("latched_faults", isa::client::fault_text(s.latched_faults));
-  return o;
+  return {{"actuator_id", s.actuator_id},
+          {"name", text_of(s.actuator_name)},
+          {"state", to_text(s.state)},
+          {"owner_client_id", owner_id_of(info)},
+          {"owner", owner_of(info)},
+          {"active_faults", isa::client::fault_text(s.active_faults)},
+          {"latched_faults", isa::client::fault_text(s.latched_faults)},
+          {"conflict", conflict_of(info)}};
 }
 
 }  // namespace
@@ -79,6 +72,17 @@ std::string owner_of(const ActuatorInfo& info) {
                       : name;
 }
 
+std::string conflict_of(const ActuatorInfo& info) {
+  std::string text = text_of(info.status.conflict);
+  for (const isa_v2_Status& other : info.other_publishers) {
+    if (!text.empty()) text += "; ";
+    text +=
+        format("also published by %s pid %u (service %016llx)", text_of(other.service_host).c_str(),
+               other.service_pid, static_cast<unsigned long long>(other.service_instance_id));
+  }
+  return text;
+}
+
 std::string list_text(const std::vector<ActuatorInfo>& actuators) {
   std::string out = format("%-6s %-16s %-10s %-24s %s\n", "id", "name", "state", "owner", "faults");
   for (const ActuatorInfo& info : actuators) {
@@ -89,14 +93,17 @@ std::string list_text(const std::vector<ActuatorInfo>& actuators) {
       faults += " (latched " + isa::client::fault_text(s.latched_faults) + ")";
     out += format("%-6u %-16s %-10s %-24s %s\n", s.actuator_id, text_of(s.actuator_name).c_str(),
                   to_text(s.state).c_str(), owner_of(info).c_str(), faults.c_str());
+    // Two services hosting one id: a wiring mistake, shown on a line of its own.
+    if (const std::string conflict = conflict_of(info); !conflict.empty())
+      out += format("       CONFLICT: %s\n", conflict.c_str());
   }
   return out;
 }
 
 std::string list_json(const std::vector<ActuatorInfo>& actuators) {
-  std::vector<std::string> elements;
-  for (const ActuatorInfo& info : actuators) elements.push_back(summary_json(info).str());
-  return json_array(elements);
+  Json list = Json::array();
+  for (const ActuatorInfo& info : actuators) list.push_back(summary_json(info));
+  return line_of(list);
 }
 
 std::string status_text(const ActuatorInfo& info) {
@@ -144,32 +151,33 @@ std::string status_text(const ActuatorInfo& info) {
 
 std::string status_json(const ActuatorInfo& info) {
   const isa_v2_Status& s = info.status;
-  JsonObject o = summary_json(info);
-  o.text("previous_state", to_text(s.previous_state))
-      .integer("transition_time_ns", s.transition_time_ns)
-      .text("transition_reason", text_of(s.transition_reason))
-      .unsigned_integer("active_fault_bits", s.active_faults)
-      .unsigned_integer("latched_fault_bits", s.latched_faults)
-      .unsigned_integer("rejected_setpoints", s.rejected_setpoints)
-      .text("last_setpoint_rejection", text_of(s.last_setpoint_rejection))
-      .text("backend", to_text(s.backend))
-      .raw("tuning", tuning_json(s).str())
-      .raw("loop", loop_json(s.loop).str())
-      .text("service_version", text_of(s.service_version))
-      .text("git_revision", text_of(s.git_revision))
-      .text("plant_parameter_file", text_of(s.plant_parameter_file))
-      .integer("time_ns", s.time_ns);
-  return o.str();
+  Json o = summary_json(info);
+  o["previous_state"] = to_text(s.previous_state);
+  o["transition_time_ns"] = s.transition_time_ns;
+  o["transition_reason"] = text_of(s.transition_reason);
+  o["active_fault_bits"] = s.active_faults;
+  o["latched_fault_bits"] = s.latched_faults;
+  o["rejected_setpoints"] = s.rejected_setpoints;
+  o["last_setpoint_rejection"] = text_of(s.last_setpoint_rejection);
+  o["backend"] = to_text(s.backend);
+  o["tuning"] = tuning_json(s);
+  o["loop"] = loop_json(s.loop);
+  o["service_version"] = text_of(s.service_version);
+  o["git_revision"] = text_of(s.git_revision);
+  o["plant_parameter_file"] = text_of(s.plant_parameter_file);
+  o["service_host"] = text_of(s.service_host);
+  o["service_pid"] = s.service_pid;
+  o["service_instance_id"] = s.service_instance_id;
+  o["time_ns"] = s.time_ns;
+  return line_of(o);
 }
 
-JsonObject result_json(const std::string& command, std::uint32_t actuator_id,
-                       const isa::client::RequestResult& result) {
-  JsonObject o;
-  o.text("command", command)
-      .unsigned_integer("actuator_id", actuator_id)
-      .text("code", to_text(result.code))
-      .text("reason", result.reason);
-  return o;
+Json result_json(const std::string& command, std::uint32_t actuator_id,
+                 const isa::client::RequestResult& result) {
+  return {{"command", command},
+          {"actuator_id", actuator_id},
+          {"code", to_text(result.code)},
+          {"reason", result.reason}};
 }
 
 std::string result_text(const std::string& command, const isa::client::RequestResult& result) {

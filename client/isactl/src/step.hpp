@@ -17,6 +17,7 @@ enum class StepKind {
   kMotion,        // move, step, sine, sweep, stop
   kTune,
   kWatch,
+  kAllStop,  // stop-all (every actuator), estop (--actuator): isa/v2/all_stop, no claim
 };
 
 // Changes to the tuning in force; what is not given stays as it is.

@@ -21,6 +21,9 @@ class StepCommands {
 
   // The command parsed (nullopt when none of them was given). Throws UsageError.
   std::optional<Step> step_of() const;
+  // Whether `name` is one of the commands; all of them, for messages.
+  bool knows(const std::string& name) const;
+  std::string names() const;
 
  private:
   struct Flags;

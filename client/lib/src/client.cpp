@@ -13,6 +13,12 @@ namespace {
 
 constexpr std::size_t kStatusBatch = 64;  // the QoS table's instance limit per topic
 
+// Who published a Status: its service_instance_id (random per service run), or the DDS writer
+// where a publisher leaves it 0 (a v1 service mapped to v2).
+std::uint64_t publisher_of(const isa_v2_Status& status, const dds_sample_info_t& info) {
+  return status.service_instance_id != 0 ? status.service_instance_id : info.publication_handle;
+}
+
 double seconds(std::chrono::nanoseconds d) {
   return std::chrono::duration<double>(d).count();
 }
@@ -35,6 +41,7 @@ Client::Impl::Impl(dds_domainid_t domain_id, std::string client_name, std::uint6
       state_channel(participant, client_id, &to_result),
       tuning_channel(participant, client_id, &to_result),
       motion_channel(participant, client_id, &to_result),
+      all_stop_channel(participant, client_id, &to_result),
       status_topic(participant),
       status_reader(participant, status_topic, kStatusBatch),
       status_wait(participant, status_reader.handle()),
@@ -47,13 +54,29 @@ void Client::Impl::take_statuses() {
     for (std::size_t i = 0; i < status_reader.count(); ++i) {
       const isa_v2_Status& status = status_reader.sample(i);
       if (status_reader.valid(i)) {
+        const std::uint64_t publisher = publisher_of(status, status_reader.info(i));
         statuses[status.actuator_id] = status;
+        latest_publisher[status.actuator_id] = publisher;
+        publishers[status.actuator_id][publisher] = {status, Clock::now()};
       } else if (status_reader.info(i).instance_state != DDS_IST_ALIVE) {
         statuses.erase(status.actuator_id);  // invalid samples carry the key
+        publishers.erase(status.actuator_id);
+        latest_publisher.erase(status.actuator_id);
       }
     }
     if (status_reader.count() < status_reader.capacity()) break;
   }
+}
+
+std::vector<isa_v2_Status> Client::Impl::other_publishers(std::uint32_t actuator_id) const {
+  std::vector<isa_v2_Status> others;
+  const auto latest = latest_publisher.find(actuator_id);
+  const auto all = publishers.find(actuator_id);
+  if (latest == latest_publisher.end() || all == publishers.end()) return others;
+  const Clock::time_point fresh = Clock::now() - kPublisherFresh;
+  for (const auto& [key, published] : all->second)
+    if (key != latest->second && published.seen >= fresh) others.push_back(published.status);
+  return others;
 }
 
 std::optional<isa_v2_Status> Client::Impl::wait_for_status(std::uint32_t actuator_id,
@@ -104,6 +127,7 @@ std::vector<ActuatorInfo> Client::actuators() {
     ActuatorInfo info;
     info.status = status;
     info.ownership = ownership(id);
+    info.other_publishers = impl_->other_publishers(id);
     list.push_back(info);
   }
   return list;
@@ -113,11 +137,17 @@ std::vector<ActuatorInfo> Client::discover(std::chrono::nanoseconds timeout,
                                            std::chrono::nanoseconds quiet) {
   const Clock::time_point deadline = Clock::now() + timeout;
   Clock::time_point quiet_until = deadline;
+  // Publishers of each id count: a second service publishing an id already seen is news.
+  const auto publishers_seen = [&] {
+    std::size_t count = 0;
+    for (const auto& [id, by_publisher] : impl_->publishers) count += by_publisher.size();
+    return count;
+  };
   std::size_t seen = 0;
   for (;;) {
     impl_->take_statuses();
-    if (impl_->statuses.size() > seen) {
-      seen = impl_->statuses.size();
+    if (publishers_seen() > seen) {
+      seen = publishers_seen();
       quiet_until = std::min(deadline, Clock::now() + quiet);
     }
     if (!impl_->status_wait.wait_until(quiet_until)) break;

@@ -25,11 +25,13 @@ namespace isa::client {
 StateCommandResult to_result(const isa_v2_StateCommandResult& sample);
 TuningResult to_result(const isa_v2_TuningResult& sample);
 MotionResult to_result(const isa_v2_MotionResult& sample);
+AllStopResult to_result(const isa_v2_AllStopResult& sample);
 
 using StateChannel =
     RequestChannel<isa_v2_StateCommand, isa_v2_StateCommandResult, StateCommandResult>;
 using TuningChannel = RequestChannel<isa_v2_TuningRequest, isa_v2_TuningResult, TuningResult>;
 using MotionChannel = RequestChannel<isa_v2_MotionCommand, isa_v2_MotionResult, MotionResult>;
+using AllStopChannel = RequestChannel<isa_v2_AllStop, isa_v2_AllStopResult, AllStopResult>;
 
 struct Client::Impl {
   Impl(dds_domainid_t domain, std::string name, std::uint64_t client_id);
@@ -54,11 +56,21 @@ struct Client::Impl {
   StateChannel state_channel;
   TuningChannel tuning_channel;
   MotionChannel motion_channel;
+  AllStopChannel all_stop_channel;
 
   idl::Topic<isa_v2_Status> status_topic;
   idl::Reader<isa_v2_Status> status_reader;
   ReaderWait status_wait;
   std::map<std::uint32_t, isa_v2_Status> statuses;
+  // Every service's latest Status per actuator id, by publisher key (publisher_of()).
+  struct Published {
+    isa_v2_Status status;
+    Clock::time_point seen;
+  };
+  std::map<std::uint32_t, std::map<std::uint64_t, Published>> publishers;
+  std::map<std::uint32_t, std::uint64_t> latest_publisher;  // of statuses[id]
+  // The other services publishing `actuator_id` recently (ActuatorInfo::other_publishers).
+  std::vector<isa_v2_Status> other_publishers(std::uint32_t actuator_id) const;
 
   idl::Topic<isa_v2_OwnershipStatus> ownership_topic;
   idl::Reader<isa_v2_OwnershipStatus> ownership_reader;

@@ -71,7 +71,45 @@ isa_v2_MotionCommand stop() {
   return motion(isa_v2_MOTION_STOP);
 }
 
-double expected_duration_s(const isa_v2_MotionCommand& command) {
+namespace {
+
+// The time to reach `v` from rest (a profile symmetric in acceleration and deceleration): with
+// jerk j and acceleration a limits, a/j ramps and v/a in all when a is reached, else two ramps
+// of sqrt(v/j); 0 where neither limit is given.
+double ramp_time_s(double v, double a, double j) {
+  if (a > 0.0 && j > 0.0) return v >= a * a / j ? v / a + a / j : 2.0 * std::sqrt(v / j);
+  if (a > 0.0) return v / a;
+  if (j > 0.0) return 2.0 * std::sqrt(v / j);
+  return 0.0;
+}
+
+}  // namespace
+
+double rest_to_rest_time_s(double distance_m, double v_max, double a_max, double j_max) {
+  const double d = std::abs(distance_m);
+  if (!(d > 0.0)) return 0.0;
+  // Accelerating to v and back covers v * ramp(v) (the ramps are symmetric about v/2).
+  const auto covered = [&](double v) { return v * ramp_time_s(v, a_max, j_max); };
+  if (v_max > 0.0 && covered(v_max) <= d) return ramp_time_s(v_max, a_max, j_max) + d / v_max;
+  if (!(a_max > 0.0) && !(j_max > 0.0)) return v_max > 0.0 ? d / v_max : 0.0;
+  // The limit velocity is not reached: the peak v with covered(v) = d (increasing in v).
+  double low = 0.0, high = v_max > 0.0 ? v_max : 1.0;
+  while (covered(high) < d) high *= 2.0;
+  for (int i = 0; i < 100; ++i) {
+    const double mid = 0.5 * (low + high);
+    (covered(mid) < d ? low : high) = mid;
+  }
+  return 2.0 * ramp_time_s(high, a_max, j_max);
+}
+
+double expected_duration_s(const isa_v2_MotionCommand& command,
+                           std::optional<double> start_position_m) {
+  if (command.kind == isa_v2_MOTION_MOVE_TO)
+    return start_position_m
+               ? rest_to_rest_time_s(command.target_position_m - *start_position_m,
+                                     command.max_velocity_m_s, command.max_acceleration_m_s2,
+                                     command.max_jerk_m_s3)
+               : 0.0;
   if (command.kind == isa_v2_MOTION_SINE) return std::max(0.0, command.duration_s);
   if (command.kind != isa_v2_MOTION_SWEEP || command.frequency_count < 2 ||
       !(command.start_frequency_Hz > 0.0) || !(command.stop_frequency_Hz > 0.0))

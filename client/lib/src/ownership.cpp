@@ -1,8 +1,11 @@
 // Claim and release (isa.idl OwnershipRequest / OwnershipStatus). The answer is the
-// OwnershipStatus whose last_client_id / last_request_id are ours. OwnershipStatus is
-// keep-last 1 per actuator, so a later request of another client can replace it before we
-// read it: the owner it shows then tells the outcome instead (ours after a claim, someone
-// else's or nobody's after a release).
+// OwnershipStatus whose last_client_id / last_request_id are ours: only the service's answer
+// to this request counts. OwnershipStatus is transient-local, so an older one (another
+// client's request, or the state before ours) can arrive after we sent: it proves nothing
+// about a release (issue 10 item 11: a non-owner's release was reported done from a late
+// status that showed someone else as owner). One exception, for a claim: a status naming us
+// as the owner can only follow our own claim, so it answers a claim whose own status another
+// client's request replaced first (OwnershipStatus is keep-last 1 per actuator).
 #include <algorithm>
 
 #include "client_impl.hpp"
@@ -24,8 +27,7 @@ std::optional<OwnershipResult> answer_from(const isa_v2_OwnershipStatus& status,
     result.reason = text_of(status.last_reason);
     return result;
   }
-  const bool ours = status.owner_client_id == client_id;
-  if (action == isa_v2_OWNERSHIP_CLAIM ? ours : !ours) {
+  if (action == isa_v2_OWNERSHIP_CLAIM && status.owner_client_id == client_id) {
     result.code = isa_v2_RESULT_ACCEPTED;
     return result;
   }

@@ -9,6 +9,7 @@
 #include <set>
 
 #include "isa/config/yaml_loader.hpp"
+#include "isa/idl/ranges.hpp"
 #include "isa/plant/parameter_file.hpp"
 
 namespace isa::service {
@@ -152,7 +153,7 @@ void load_numbers(const YAML::Node& node, const std::string& origin, Problems& p
 }
 
 void describe_actuator_numbers(ActuatorConfig& a, int& id, FieldVisitor& v) {
-  v.integer("id", id, {1.0, 2147483647.0});
+  v.integer("id", id, {idl::ranges::kActuatorId.min, idl::ranges::kActuatorId.max});
   section(v, "soft_limits", [&] { a.soft_limits.describe(v); });
   section(v, "supervision", [&] { a.supervision.describe(v); });
   section(v, "tuning", [&] {

@@ -4,10 +4,10 @@
 #include <cmath>
 #include <string>
 
+#include "isa/idl/ranges.hpp"
+
 namespace isa::control {
 namespace {
-
-constexpr double kDegree = std::numbers::pi / 180.0;
 
 // No-load, frictionless steady velocity through an inlet land (area a_in, into the chamber of
 // area area_in) and an outlet land (a_out, from the chamber of area area_out), P_in area_in =
@@ -41,8 +41,11 @@ void throw_design_error(const std::string& problem) {
 }  // namespace
 
 void LinearTuning::describe(config::FieldVisitor& v) {
-  v.number("damping_ratio", damping_ratio, {0.1, 2.0});
-  v.number("phase_margin_rad", phase_margin_rad, {10.0 * kDegree, 85.0 * kDegree});
+  namespace r = idl::ranges;  // the wire's ranges, shared with the clients
+  v.number("damping_ratio", damping_ratio,
+           {r::kLinearDampingRatio.min, r::kLinearDampingRatio.max});
+  v.number("phase_margin_rad", phase_margin_rad,
+           {r::kLinearPhaseMargin_rad.min, r::kLinearPhaseMargin_rad.max});
   v.flag("dual_gain_compensation", dual_gain_compensation);
 }
 

@@ -39,7 +39,14 @@ namespace isa::client {
 struct ActuatorInfo {
   isa_v2_Status status{};
   std::optional<isa_v2_OwnershipStatus> ownership;  // once the service published one
+  // The latest Status of the same actuator id from every other service that published one in
+  // the last kPublisherFresh (told apart by Status.service_instance_id, else by the DDS
+  // writer): a wiring mistake, two services hosting one id. Empty in a sound deployment.
+  std::vector<isa_v2_Status> other_publishers;
 };
+
+// A service publishes Status every 0.5 s: one not heard from for this long has gone.
+inline constexpr std::chrono::seconds kPublisherFresh{2};
 
 class Client {
  public:
@@ -80,6 +87,14 @@ class Client {
 
   StateCommandResult command(std::uint32_t actuator_id, isa_v2_StateCommandKind command,
                              std::chrono::nanoseconds timeout);
+
+  // All-stop (isa/v2/all_stop): needs no claim; every addressed actuator goes through
+  // QUICK_STOP to HOLD. `actuator_id` is one actuator (its Status is waited for:
+  // UnknownActuatorError) or isa_v2_ALL_ACTUATORS (0: every actuator on the domain). Returns
+  // the answers, one per actuator, in arrival order: for one actuator its answer; for all,
+  // every answer until each actuator seen in Status has answered or `timeout` passed.
+  // TimeoutError when none answered.
+  std::vector<AllStopResult> all_stop(std::uint32_t actuator_id, std::chrono::nanoseconds timeout);
 
   TuningResult tune(std::uint32_t actuator_id, const isa_v2_TuningRequest& request,
                     std::chrono::nanoseconds timeout);

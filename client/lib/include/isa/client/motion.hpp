@@ -46,7 +46,15 @@ struct PendingMotion {
 };
 
 // How long a motion is expected to run, from its own fields [s]: a sine's duration, a sweep's
-// settle + measure periods summed over its log-spaced frequencies, 0 for the rest.
-double expected_duration_s(const isa_v2_MotionCommand& command);
+// settle + measure periods summed over its log-spaced frequencies; a move from
+// `start_position_m` (when known) the time-optimal rest-to-rest time under the limits it gives
+// (a limit of 0, the service's configured one, is not known here and taken as not binding, so
+// a move with configured limits counts as 0 s); 0 for the rest.
+double expected_duration_s(const isa_v2_MotionCommand& command,
+                           std::optional<double> start_position_m = std::nullopt);
+// The time-optimal rest-to-rest time [s] over `distance_m` with symmetric velocity,
+// acceleration and jerk limits (0: unlimited).
+double rest_to_rest_time_s(double distance_m, double max_velocity_m_s, double max_acceleration_m_s2,
+                           double max_jerk_m_s3);
 
 }  // namespace isa::client

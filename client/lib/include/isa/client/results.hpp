@@ -30,6 +30,11 @@ struct OwnershipResult : RequestResult {
 
 struct TuningResult : RequestResult {};
 
+// One actuator's answer to an all-stop (AllStopResult).
+struct AllStopResult : StateCommandResult {
+  std::uint32_t actuator_id = 0;
+};
+
 struct SweepPoint {
   double frequency_Hz = 0.0;
   double gain = 0.0;       // |Y / Y_d|

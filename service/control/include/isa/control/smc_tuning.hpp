@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "isa/config/field_visitor.hpp"
+#include "isa/idl/ranges.hpp"
 
 namespace isa::control {
 
@@ -19,9 +20,8 @@ struct SmcTuning {
   // G(x) = g_factor * beta/m (A1^2/V1 + A2^2/V2) |x2| (Eq. 41).
   double g_factor = 0.32;
 
-  // Above this the valve (200 Hz, 0.3 ms delay) makes the loop unstable long before; the
-  // range still lets a user find the limit (paper: 50-55 Hz).
-  static constexpr double kMaxLambda_rad_s = 2.0 * std::numbers::pi * 150.0;
+  // The upper end of lambda's range (isa/idl/ranges.hpp, shared with the clients).
+  static constexpr double kMaxLambda_rad_s = idl::ranges::kSmcLambda_rad_s.max;
 
   // Describes the fields with their ranges (YAML loading and validation share it).
   void describe(config::FieldVisitor& visitor);
