@@ -12,6 +12,7 @@
 #include <regex>
 #include <thread>
 
+#include "fake_service.hpp"
 #include "isa/client/client.hpp"
 #include "isa/client/setpoint_stream.hpp"
 #include "isa/client/telemetry_subscription.hpp"
@@ -187,11 +188,19 @@ TEST_F(EndToEnd, StateCommandsThroughIsactlInOneRun) {
 
 TEST_F(EndToEnd, TuneThroughIsactl) {
   start_service();
-  // lambda 400 Hz is beyond the allowed 150 Hz: the service's reason names the field.
+  // lambda 400 Hz is beyond the allowed 150 Hz: isactl refuses it from the shared range
+  // table, in Hz as typed, before sending (issue 10 item 14).
   const Completed bad =
       isactl({"--actuator", id(), "--timeout-s", "20", "--claim", "tune", "--lambda-hz", "400"});
-  EXPECT_EQ(bad.exit_code, 3) << bad.err;
-  EXPECT_NE(bad.err.find("lambda_rad_s"), std::string::npos) << bad.err;
+  EXPECT_EQ(bad.exit_code, 2) << bad.err;
+  EXPECT_NE(bad.err.find("--lambda-hz = 400 is outside [0.000159155, 150] Hz"), std::string::npos)
+      << bad.err;
+  // NaN is no "not given" marker (item 10): refused, nothing changed.
+  const Completed nan =
+      isactl({"--actuator", id(), "--claim", "tune", "--lambda-hz", "nan", "--eta-m-s3", "400"});
+  EXPECT_EQ(nan.exit_code, 2) << nan.err;
+  EXPECT_NE(nan.err.find("--lambda-hz = \"nan\" is not a finite number"), std::string::npos)
+      << nan.err;
 
   const Completed good = isactl({"--actuator", id(), "--claim", "tune", "--lambda-hz", "40"});
   EXPECT_EQ(good.exit_code, 0) << good.err;
@@ -379,6 +388,121 @@ TEST_F(EndToEnd, KilledOwnersLeaseFreesTheActuator) {
   EXPECT_EQ(owner_id(), 0u) << "still owned " << freed_s << " s after SIGKILL";
   std::printf("lease freed the actuator %.2f s after SIGKILL of its owner\n", freed_s);
   EXPECT_EQ(observer.claim(actuator_, 10s).code, isa_v2_RESULT_ACCEPTED);
+}
+
+// Issue 10 item 8: a step into a following-error fault (6 -> 94 mm) is a failure: exit 6, the
+// fault and its reason, no step metrics (before: "step: completed", "rise nan ms", exit 0).
+TEST_F(EndToEnd, AStepThatEndsInAFaultFails) {
+  start_service();
+  const Completed r = isactl({"--actuator", id(), "--timeout-s", "20", "run", "claim", "enable",
+                              "activate", "move --to-mm 6", "step --to-mm 94"});
+  EXPECT_EQ(r.exit_code, 6) << r.err << r.out;
+  EXPECT_NE(r.err.find("step: the actuator went to FAULT: following_error"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("following error"), std::string::npos) << r.err;  // the service's reason
+  EXPECT_EQ(r.out.find("nan"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("step: completed"), std::string::npos) << r.out;
+  // Item 16: watch shows the latched fault once its cause has gone, with a short duration.
+  const Completed w = isactl({"--actuator", id(), "watch", "--duration-s", "0.2"});
+  EXPECT_EQ(w.exit_code, 0) << w.err;
+  EXPECT_NE(w.out.find(" fault "), std::string::npos) << w.out;
+  EXPECT_NE(w.out.find("latched following_error"), std::string::npos) << w.out;
+}
+
+// Issue 10 item 12: a move waits for its own expected duration plus --timeout-s (10 mm at
+// 5 mm/s: 2 s, with --timeout-s 1; before: exit 4 after 1 s).
+TEST_F(EndToEnd, AMoveWaitsForItsOwnDuration) {
+  start_service();
+  isa::client::Client observer(domain_);
+  ASSERT_TRUE(observer.wait_for_status(actuator_, 20s).has_value());
+  const Completed r =
+      isactl({"--actuator", id(), "--timeout-s", "1", "run", "claim", "enable", "activate",
+              "move --to-mm 40", "move --to-mm 50 --max-velocity-mm-s 5"});
+  EXPECT_EQ(r.exit_code, 0) << r.err << r.out;
+  EXPECT_NE(r.out.find("step 40."), std::string::npos) << r.out;
+}
+
+// Issue 10 items 13/14: global flags after the command; one prefix per message; an unknown
+// actuator in watch exits 5; ids beyond the service's range refused.
+TEST_F(EndToEnd, GlobalFlagsAfterTheCommandAndPlainMessages) {
+  start_service();
+  const Completed status = isactl({"status", "--actuator", id(), "--timeout-s", "20"});
+  EXPECT_EQ(status.exit_code, 0) << status.err;
+  EXPECT_NE(status.out.find("actuator " + id() + " (rig)"), std::string::npos) << status.out;
+
+  const Completed missing = isactl({"status"});
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_EQ(missing.err, "isactl: status: --actuator <id> is required by status\n");
+
+  const Completed unknown =
+      isactl({"--actuator", std::to_string(actuator_ + 1), "--timeout-s", "1", "watch"});
+  EXPECT_EQ(unknown.exit_code, 5) << unknown.err << unknown.out;
+  EXPECT_EQ(unknown.out, "");
+
+  const Completed beyond = isactl({"--actuator", "2147483648", "status"});
+  EXPECT_EQ(beyond.exit_code, 2);
+  EXPECT_NE(beyond.err.find("--actuator = 2147483648 is outside [1, 2147483647]"),
+            std::string::npos)
+      << beyond.err;
+
+  const Completed typo = isactl({"--actuator", id(), "run", "claim", "stpe --to-mm 3"});
+  EXPECT_EQ(typo.exit_code, 2);
+  EXPECT_NE(typo.err.find("unknown command \"stpe\""), std::string::npos) << typo.err;
+}
+
+// Issue 10 item 1 (client side): two services hosting one id: `isactl list` says so.
+TEST_F(EndToEnd, ListShowsTwoServicesHostingOneId) {
+  std::ofstream(base_ + "-2.yaml") << read_text(base_ + ".yaml");
+  start_service();
+  start_service("-2.yaml");
+  isa::client::Client observer(domain_);
+  ASSERT_TRUE(observer.wait_for_status(actuator_, 20s).has_value());
+  std::this_thread::sleep_for(1s);  // both services up
+  const Completed r = isactl({"--timeout-s", "20", "list"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("CONFLICT: "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("pid "), std::string::npos) << r.out;
+}
+
+// Issue 10 item 22 (client side): `isactl stop-all` and `isactl --actuator N estop` over
+// isa/v2/all_stop, no claim, each answer printed; against the fake service (tests/client),
+// which answers for two actuators and rejects the second's single estop.
+TEST_F(EndToEnd, IsactlStopAllAndEstopPrintEveryAnswer) {
+  const std::uint32_t second = actuator_ + 1;
+  isa::client::test::FakeService service(
+      domain_, nullptr, nullptr, nullptr, [&](const isa_v2_AllStop& stop) {
+        std::vector<isa_v2_AllStopResult> answers;
+        for (const std::uint32_t id : {actuator_, second}) {
+          if (stop.actuator_id != isa_v2_ALL_ACTUATORS && stop.actuator_id != id) continue;
+          isa_v2_AllStopResult r{};
+          r.actuator_id = id;
+          r.client_id = stop.client_id;
+          r.request_id = stop.request_id;
+          const bool refuse = stop.actuator_id == second;
+          r.code = refuse ? isa_v2_RESULT_REJECTED_STATE : isa_v2_RESULT_ACCEPTED;
+          r.state_before = isa_v2_STATE_ACTIVE;
+          r.state_after = refuse ? isa_v2_STATE_ACTIVE : isa_v2_STATE_STOPPING;
+          if (refuse) std::snprintf(r.reason, sizeof r.reason, "refused by the fake");
+          answers.push_back(r);
+        }
+        return answers;
+      });
+  service.publish_status(actuator_);
+  service.publish_status(second);
+  const Completed all = isactl({"--timeout-s", "10", "stop-all"});
+  EXPECT_EQ(all.exit_code, 0) << all.err;
+  EXPECT_NE(all.out.find("stop-all: actuator " + id() + " active -> stopping"), std::string::npos)
+      << all.out;
+  EXPECT_NE(all.out.find("stop-all: actuator " + std::to_string(second) + " active -> stopping"),
+            std::string::npos)
+      << all.out;
+  const Completed one = isactl({"--actuator", std::to_string(second), "--json", "estop"});
+  EXPECT_EQ(one.exit_code, 3) << one.err;
+  EXPECT_NE(one.out.find("\"command\":\"estop\",\"actuator_id\":" + std::to_string(second) +
+                         ",\"code\":\"rejected_state\",\"reason\":\"refused by the fake\""),
+            std::string::npos)
+      << one.out;
+  EXPECT_EQ(isactl({"estop"}).exit_code, 2);  // estop needs --actuator
 }
 
 }  // namespace
