@@ -10,6 +10,8 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <optional>
@@ -279,4 +281,30 @@ TEST_F(RecordProcess, SigintAtARandomMomentLeavesCompleteFiles) {
 }
 
 }  // namespace
+// Issue 10 items 13 and 15: ids outside the service's range (1..2^31-1) and a prefix in a
+// directory that does not exist are refused, naming what is wrong; nothing is created.
+TEST(RecordArguments, OutOfRangeIdsAndMissingDirectoriesAreRefused) {
+  test::TemporaryDirectory directory;
+  const std::string err = directory.path() + "/err.txt";
+  const auto run = [&](const std::string& args) {
+    const int status = std::system(
+        (std::string(ISA_RECORD_EXE) + " " + args + " 2> " + err + " > /dev/null").c_str());
+    std::ifstream in(err);
+    std::stringstream text;
+    text << in.rdbuf();
+    return std::pair{WIFEXITED(status) ? WEXITSTATUS(status) : -1, text.str()};
+  };
+  const auto [zero_code, zero_err] = run("--actuator 0 --duration-s 0.1");
+  EXPECT_NE(zero_code, 0);
+  EXPECT_NE(zero_err.find("--actuator"), std::string::npos) << zero_err;
+  EXPECT_NE(run("--actuator 2147483648 --duration-s 0.1").first, 0);
+
+  const std::string missing = directory.path() + "/no/such/dir";
+  const auto [dir_code, dir_err] = run("--output " + missing + "/run --duration-s 0.1");
+  EXPECT_EQ(dir_code, 1);
+  EXPECT_NE(dir_err.find("the directory " + missing + " does not exist"), std::string::npos)
+      << dir_err;
+  EXPECT_FALSE(std::filesystem::exists(directory.path() + "/no"));
+}
+
 }  // namespace isa::record

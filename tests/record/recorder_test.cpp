@@ -319,5 +319,47 @@ TEST_F(RecorderTest, NoTornRowAfterAnAbortAtARandomMoment) {
   }
 }
 
+// Issue 10 item 15: the source going silent and coming back is said, and counted.
+TEST_F(RecorderTest, SilenceAndReturnAreNoticed) {
+  Recorder recorder(options(), {});
+  std::int64_t now = 0;
+  recorder.on_status(test_status(kActuator), now);
+  feed(recorder, 1, 100, now);
+  EXPECT_TRUE(recorder.take_notices().empty());
+  for (int i = 0; i < 1500; ++i) recorder.poll(now += kMillisecond_ns);  // 1.5 s, nothing
+  const std::vector<std::string> silent = recorder.take_notices();
+  ASSERT_EQ(silent.size(), 1u);
+  EXPECT_EQ(silent[0], "actuator 3: no telemetry for 1.0 s: the source is silent");
+  feed(recorder, 1, 20, now);  // the service restarted
+  const std::vector<std::string> back = recorder.take_notices();
+  ASSERT_EQ(back.size(), 1u);
+  EXPECT_EQ(back[0], "actuator 3: telemetry back after 1.5 s");
+  recorder.finish(now);
+  EXPECT_EQ(recorder.summary().at(0).silences, 1u);
+  EXPECT_EQ(recorder.summary().at(0).sequence.restarts, 1u);
+}
+
+// Issue 10 item 1 (recorder side): two sources of one id: the recording stops, the file holds
+// only what came before, and the notice and summary say why.
+TEST_F(RecorderTest, TwoSourcesStopTheRecording) {
+  Recorder recorder(options(), {});
+  std::int64_t now = 0;
+  recorder.on_status(test_status(kActuator), now);
+  feed(recorder, 1, 50, now);
+  recorder.on_conflict(kActuator, "published by a pid 1 and b pid 2", now);
+  feed(recorder, 51, 50, now);
+  recorder.finish(now);
+  const std::vector<std::string> notices = recorder.take_notices();
+  ASSERT_EQ(notices.size(), 1u);
+  EXPECT_EQ(notices[0],
+            "actuator 3: published by a pid 1 and b pid 2: recording stopped, so that no file "
+            "mixes two sources");
+  const ActuatorSummary summary = recorder.summary().at(0);
+  EXPECT_EQ(summary.conflict, "published by a pid 1 and b pid 2");
+  EXPECT_EQ(summary.sequence.samples, 50u);
+  ASSERT_EQ(summary.files.size(), 1u);
+  EXPECT_EQ(parse_recording(summary.files[0]).rows.size(), 50u);
+}
+
 }  // namespace
 }  // namespace isa::record

@@ -188,6 +188,9 @@ FileGaps count_file_gaps(const std::vector<std::uint64_t>& sequence_numbers) {
     if (sequence_numbers[i] > sequence_numbers[i - 1] + 1) {
       ++gaps.gaps;
       gaps.lost += sequence_numbers[i] - sequence_numbers[i - 1] - 1;
+    } else if (sequence_numbers[i] < sequence_numbers[i - 1] && sequence_numbers[i] > 1) {
+      ++gaps.gaps;  // a restart whose new run (numbered from 1) began before the file saw it
+      gaps.lost += sequence_numbers[i] - 1;
     }
   }
   return gaps;

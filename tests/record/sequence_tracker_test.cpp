@@ -38,6 +38,15 @@ TEST(SequenceTracker, GoingBackIsARestartNotAHugeGap) {
   EXPECT_EQ(stats.lost, 1u);
 }
 
+// Issue 10 item 15: after a restart the first samples of the new run (1..16) did not arrive;
+// they are lost, not just a restart.
+TEST(SequenceTracker, TheNewRunsMissingFirstSamplesAreLost) {
+  const SequenceStats stats = track({500, 501, 502, 17, 18});
+  EXPECT_EQ(stats.restarts, 1u);
+  EXPECT_EQ(stats.gaps, 1u);
+  EXPECT_EQ(stats.lost, 16u);
+}
+
 TEST(SequenceTracker, ARepeatIsARestart) {
   const SequenceStats stats = track({1, 2, 2, 3});
   EXPECT_EQ(stats.restarts, 1u);

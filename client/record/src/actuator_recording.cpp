@@ -1,8 +1,21 @@
 #include "isa/record/actuator_recording.hpp"
 
 #include <cstdio>
+#include <utility>
 
 namespace isa::record {
+
+namespace {
+constexpr std::size_t kNoticeLength = 256;
+}  // namespace
+
+template <class... Values>
+void ActuatorRecording::notice(const char* format, Values... values) {
+  char text[kNoticeLength];
+  const int prefix = std::snprintf(text, sizeof text, "actuator %u: ", actuator_id_);
+  std::snprintf(text + prefix, sizeof text - prefix, format, values...);
+  notices_.emplace_back(text);
+}
 
 ActuatorRecording::ActuatorRecording(std::uint32_t actuator_id, const RecordingOptions& options)
     : actuator_id_(actuator_id), options_(options) {
@@ -10,6 +23,7 @@ ActuatorRecording::ActuatorRecording(std::uint32_t actuator_id, const RecordingO
 }
 
 void ActuatorRecording::on_status(const isa_v2_Status& status, std::int64_t now_ns) {
+  if (!conflict_.empty()) return;
   status_ = status;
   // The next row opens a file whose header states the new provenance.
   if (file_ && !(file_status_ && same_provenance(*file_status_, status))) {
@@ -20,6 +34,12 @@ void ActuatorRecording::on_status(const isa_v2_Status& status, std::int64_t now_
 }
 
 void ActuatorRecording::on_telemetry(const isa_v2_Telemetry& sample, std::int64_t now_ns) {
+  if (!conflict_.empty()) return;
+  if (silent_) {
+    notice("telemetry back after %.1f s", static_cast<double>(now_ns - last_sample_ns_) * 1e-9);
+    silent_ = false;
+  }
+  last_sample_ns_ = now_ns;
   if (file_ || status_) {
     write(sample, now_ns);
     return;
@@ -29,7 +49,25 @@ void ActuatorRecording::on_telemetry(const isa_v2_Telemetry& sample, std::int64_
   if (waiting_.size() >= kMaxWaitingSamples) write_waiting(now_ns);
 }
 
+void ActuatorRecording::on_conflict(const std::string& who, std::int64_t now_ns) {
+  if (!conflict_.empty()) return;
+  conflict_ = who;
+  finish(now_ns);
+  notice("%s: recording stopped, so that no file mixes two sources", who.c_str());
+}
+
+std::vector<std::string> ActuatorRecording::take_notices() {
+  return std::exchange(notices_, {});
+}
+
 void ActuatorRecording::poll(std::int64_t now_ns) {
+  if (!silent_ && last_sample_ns_ >= 0 && conflict_.empty() &&
+      now_ns - last_sample_ns_ >= kSilence_ns) {
+    silent_ = true;
+    ++silences_;
+    notice("no telemetry for %.1f s: the source is silent",
+           static_cast<double>(now_ns - last_sample_ns_) * 1e-9);
+  }
   if (!waiting_.empty() && now_ns - waiting_since_ns_ >= options_.status_wait_ns)
     write_waiting(now_ns);
   if (file_) file_->flush_if_due(now_ns);
@@ -41,8 +79,9 @@ void ActuatorRecording::finish(std::int64_t now_ns) {
 }
 
 ActuatorSummary ActuatorRecording::summary() const {
-  return {actuator_id_, status_ ? std::string(status_->actuator_name) : std::string(),
-          sequence_.stats(), files_};
+  return {actuator_id_,      status_ ? std::string(status_->actuator_name) : std::string(),
+          sequence_.stats(), files_,
+          silences_,         conflict_};
 }
 
 void ActuatorRecording::open_next_file(std::int64_t now_ns) {

@@ -16,12 +16,15 @@
 #include <filesystem>
 #include <functional>
 #include <set>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "isa/client/client.hpp"
 #include "isa/client/telemetry_subscription.hpp"
+#include "isa/client/text.hpp"
+#include "isa/idl/ranges.hpp"
 #include "isa/record/recorder.hpp"
 
 namespace {
@@ -87,16 +90,33 @@ std::string utc_now(const char* format) {
   return text;
 }
 
-// --output: a directory (existing, or ending in '/': created) gets files named
-// isa-record-<UTC start>-actuator<id>-<n>.csv; anything else is a prefix: <output>-actuator...
+// --output: a directory (existing, or ending in '/': created, with its parents, since that is
+// what the trailing '/' asks for) gets files named isa-record-<UTC start>-actuator<id>-<n>.csv;
+// anything else is a prefix, <output>-actuator..., whose directory must exist: a typo in a
+// prefix's directory is refused rather than created.
 std::string file_prefix(const std::string& output, const std::string& stamp) {
   if (output.ends_with('/') || fs::is_directory(output)) {
     fs::create_directories(output);
     return (fs::path(output) / ("isa-record-" + stamp + "-")).string();
   }
   const fs::path parent = fs::path(output).parent_path();
-  if (!parent.empty()) fs::create_directories(parent);
+  if (!parent.empty() && !fs::is_directory(parent))
+    throw std::runtime_error("--output " + output + ": the directory " + parent.string() +
+                             " does not exist (end --output with '/' to have it created)");
   return output + "-";
+}
+
+// Two services publishing one actuator id: who they are, from their Status; empty if not.
+std::string sources_of(const isa::client::ActuatorInfo& info) {
+  const auto who = [](const isa_v2_Status& s) {
+    return isa::client::text_of(s.service_host) + " pid " + std::to_string(s.service_pid);
+  };
+  if (info.other_publishers.empty() && info.status.conflict[0] == '\0') return {};
+  std::string text = "published by " + who(info.status);
+  for (const isa_v2_Status& other : info.other_publishers) text += " and " + who(other);
+  if (info.status.conflict[0] != '\0')
+    text += " (the service says: " + isa::client::text_of(info.status.conflict) + ")";
+  return text;
 }
 
 void print_summary(const std::vector<isa::record::ActuatorSummary>& summary,
@@ -106,12 +126,14 @@ void print_summary(const std::vector<isa::record::ActuatorSummary>& summary,
     unseen.erase(a.actuator_id);
     std::printf(
         "summary: actuator_id=%u name=%s samples=%llu lost=%llu gaps=%llu restarts=%llu "
-        "files=%zu\n",
+        "silences=%llu files=%zu%s%s\n",
         a.actuator_id, a.actuator_name.empty() ? "unknown" : a.actuator_name.c_str(),
         static_cast<unsigned long long>(a.sequence.samples),
         static_cast<unsigned long long>(a.sequence.lost),
         static_cast<unsigned long long>(a.sequence.gaps),
-        static_cast<unsigned long long>(a.sequence.restarts), a.files.size());
+        static_cast<unsigned long long>(a.sequence.restarts),
+        static_cast<unsigned long long>(a.silences), a.files.size(),
+        a.conflict.empty() ? "" : " stopped=", a.conflict.c_str());
     for (const std::string& file : a.files)
       std::printf("file: actuator_id=%u path=%s\n", a.actuator_id, file.c_str());
   }
@@ -135,7 +157,8 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(0, 232));
   app.add_option("--actuator", actuator_ids,
-                 "actuator id to record (repeatable; default: all seen)");
+                 "actuator id to record (repeatable; default: all seen), 1..2147483647")
+      ->check(CLI::Range(isa::idl::ranges::kActuatorIdMin, isa::idl::ranges::kActuatorIdMax));
   app.add_option("--output", output,
                  "directory (existing, or ending in '/') or file-name prefix of the CSV files")
       ->capture_default_str();
@@ -181,11 +204,16 @@ int main(int argc, char** argv) {
     // Status first in each batch, so the provenance of new actuators is known when their
     // telemetry is written; then every telemetry sample waiting.
     auto take_batch = [&] {
-      for (const isa::client::ActuatorInfo& actuator : client.actuators())
+      for (const isa::client::ActuatorInfo& actuator : client.actuators()) {
+        if (const std::string sources = sources_of(actuator); !sources.empty())
+          recorder.on_conflict(actuator.status.actuator_id, sources, now_ns());
         recorder.on_status(actuator.status, now_ns());
+      }
       for (auto batch = telemetry.take(); !batch.empty(); batch = telemetry.take())
         for (const isa_v2_Telemetry& sample : batch) recorder.on_telemetry(sample, now_ns());
       recorder.poll(now_ns());
+      for (const std::string& notice : recorder.take_notices())
+        if (!quiet) std::fprintf(stderr, "isa-record: %s\n", notice.c_str());
     };
     for (std::int64_t now = start_ns; !signal_waiter.signalled() && now < end_ns; now = now_ns()) {
       telemetry.wait(std::chrono::nanoseconds(std::min(kPollInterval_ns, end_ns - now)));

@@ -19,6 +19,17 @@ void Recorder::poll(std::int64_t now_ns) {
   for (auto& [id, r] : recordings_) r.poll(now_ns);
 }
 
+void Recorder::on_conflict(std::uint32_t actuator_id, const std::string& who, std::int64_t now_ns) {
+  if (ActuatorRecording* r = recording(actuator_id)) r->on_conflict(who, now_ns);
+}
+
+std::vector<std::string> Recorder::take_notices() {
+  std::vector<std::string> notices;
+  for (auto& [id, r] : recordings_)
+    for (std::string& notice : r.take_notices()) notices.push_back(std::move(notice));
+  return notices;
+}
+
 void Recorder::finish(std::int64_t now_ns) {
   for (auto& [id, r] : recordings_) r.finish(now_ns);
 }

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <map>
 #include <set>
+#include <string>
 #include <vector>
 
 #include "isa/record/actuator_recording.hpp"
@@ -24,6 +25,10 @@ class Recorder {
   void on_status(const isa_v2_Status& status, std::int64_t now_ns);
   void on_telemetry(const isa_v2_Telemetry& sample, std::int64_t now_ns);
   void poll(std::int64_t now_ns);
+  // Two sources publish `actuator_id` (see ActuatorRecording::on_conflict).
+  void on_conflict(std::uint32_t actuator_id, const std::string& who, std::int64_t now_ns);
+  // Every recording's notices, oldest first per actuator; cleared.
+  std::vector<std::string> take_notices();
   void finish(std::int64_t now_ns);
 
   // One entry per actuator seen, by id.
