@@ -1,6 +1,7 @@
 # isactl: the command-line client, on isa::client. isactl_core holds everything but main() so
 # the tests can check its argument conversions and step-response analysis.
 find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)  # --json output (Debian nlohmann-json3-dev)
 
 add_library(isactl_core STATIC
   src/arguments.cpp
@@ -13,7 +14,8 @@ add_library(isactl_core STATIC
   src/watch.cpp)
 target_include_directories(isactl_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 # isa::sim for the step metrics and the sweep's bandwidth (the library itself stays DDS-only).
-target_link_libraries(isactl_core PUBLIC isa::client isa::sim CLI11::CLI11)
+target_link_libraries(isactl_core PUBLIC isa::client isa::sim CLI11::CLI11
+                      nlohmann_json::nlohmann_json)
 
 add_executable(isactl src/main.cpp)
 target_link_libraries(isactl PRIVATE isactl_core)

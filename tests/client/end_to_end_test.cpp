@@ -9,6 +9,7 @@
 #include <cmath>
 #include <fstream>
 #include <numbers>
+#include <random>
 #include <regex>
 #include <thread>
 
@@ -503,6 +504,59 @@ TEST_F(EndToEnd, IsactlStopAllAndEstopPrintEveryAnswer) {
             std::string::npos)
       << one.out;
   EXPECT_EQ(isactl({"estop"}).exit_code, 2);  // estop needs --actuator
+}
+
+// Docs (issue 10): the owner of a fast sine over most of the stroke (6..94 mm, 0.7 Hz: up to
+// 194 mm/s) is SIGKILLed at a seeded moment; when its lease runs out the service stops the
+// motion (STOPPING at the configured 2 m/s^2, then HOLD). Measured and printed: the time from
+// the kill to STOPPING; asserted: the piston never leaves the soft limits (5..95 mm in the
+// sample configuration) on the way.
+TEST_F(EndToEnd, AKilledOwnersSineStopsInsideTheSoftLimits) {
+  constexpr double kSoftMin_m = 0.005, kSoftMax_m = 0.095;
+  start_service();
+  isa::client::Client observer(domain_, "observer");
+  isa::client::TelemetrySubscription telemetry(observer, {actuator_});
+  ASSERT_TRUE(observer.wait_for_status(actuator_, 20s).has_value());
+  const pid_t owner =
+      start_isactl({"--actuator", id(), "--timeout-s", "20", "run", "claim", "enable", "activate",
+                    "move --to-mm 50", "sine --centre-mm 50 --amplitude-mm 44 --frequency-hz 0.7"});
+  // Wait until the sine runs (the demand leaves 50 mm by more than 10 mm), then a seeded delay.
+  const unsigned seed = 20261218u + static_cast<unsigned>(actuator_);
+  const auto delay = std::chrono::milliseconds(std::mt19937(seed)() % 1400);
+  const auto sine_deadline = Clock::now() + 20s;
+  bool running = false;
+  while (!running && Clock::now() < sine_deadline) {
+    telemetry.wait(50ms);
+    for (auto batch = telemetry.take(); !batch.empty(); batch = telemetry.take())
+      for (const isa_v2_Telemetry& t : batch)
+        running = running || std::abs(t.demand_position_m - 0.050) > 0.010;
+  }
+  ASSERT_TRUE(running) << read_text(base_ + ".err");
+  std::this_thread::sleep_for(delay);
+  ASSERT_EQ(kill(owner, SIGKILL), 0);
+  const auto killed = Clock::now();
+  std::optional<double> stopping_s;
+  bool hold = false;
+  double min_m = 1.0, max_m = 0.0;
+  while (!hold && Clock::now() < killed + 10s) {
+    telemetry.wait(20ms);
+    for (auto batch = telemetry.take(); !batch.empty(); batch = telemetry.take()) {
+      for (const isa_v2_Telemetry& t : batch) {
+        min_m = std::min(min_m, t.piston_position_m);
+        max_m = std::max(max_m, t.piston_position_m);
+        if (t.state == isa_v2_STATE_STOPPING && !stopping_s)
+          stopping_s = std::chrono::duration<double>(Clock::now() - killed).count();
+        hold = hold || (stopping_s && t.state == isa_v2_STATE_HOLD);
+      }
+    }
+  }
+  ASSERT_TRUE(stopping_s.has_value()) << "seed " << seed;
+  EXPECT_TRUE(hold) << "seed " << seed;
+  std::printf(
+      "seed %u: kill %lld ms into the sine; STOPPING %.2f s after SIGKILL; piston %.2f..%.2f mm\n",
+      seed, static_cast<long long>(delay.count()), *stopping_s, min_m * 1e3, max_m * 1e3);
+  EXPECT_GE(min_m, kSoftMin_m) << "seed " << seed;
+  EXPECT_LE(max_m, kSoftMax_m) << "seed " << seed;
 }
 
 }  // namespace
