@@ -13,8 +13,9 @@ add_executable(isa_client_tests
   ${PROJECT_SOURCE_DIR}/tests/control/allocation_counter.cpp)
 target_include_directories(isa_client_tests PRIVATE
   ${PROJECT_SOURCE_DIR}/tests/control ${PROJECT_SOURCE_DIR}/client/lib/src)
+# util: forkpty, to run isactl watch on a pseudo-terminal.
 target_link_libraries(isa_client_tests PRIVATE isactl_core isa::client isa_idl_test_support
-                      GTest::gtest_main)
+                      GTest::gtest_main util)
 target_compile_definitions(isa_client_tests PRIVATE
   ISA_SERVICE_EXE="$<TARGET_FILE:isa-service>"
   ISACTL_EXE="$<TARGET_FILE:isactl>"

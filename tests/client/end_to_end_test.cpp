@@ -2,10 +2,12 @@
 // loopback domain, 131..160) driven through the client library and the real isactl binary.
 // Every process a test starts is killed in TearDown.
 #include <gtest/gtest.h>
+#include <pty.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <numbers>
@@ -167,6 +169,21 @@ TEST_F(EndToEnd, UsageErrorsNameTheFlag) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("--to-mm = \"nan\""), std::string::npos) << r.err;
   EXPECT_EQ(isactl({"move"}).exit_code, 2);  // --to-mm is required
+}
+
+// Issue 10 item 14: each state command's help says its transition; every command's help shows
+// the global flags, which may come after the command.
+TEST_F(EndToEnd, CommandHelpShowsTransitionAndGlobalFlags) {
+  const Completed enable = isactl({"enable", "--help"});
+  EXPECT_EQ(enable.exit_code, 0) << enable.err;
+  EXPECT_NE(enable.out.find("DISABLED -> HOLD"), std::string::npos) << enable.out;
+  EXPECT_NE(enable.out.find("Global flags (before or after the command)"), std::string::npos)
+      << enable.out;
+  const Completed quick_stop = isactl({"quick-stop", "--help"});
+  EXPECT_NE(quick_stop.out.find("ACTIVE -> STOPPING (fastest deceleration) -> HOLD"),
+            std::string::npos)
+      << quick_stop.out;
+  EXPECT_NE(isactl({"reset", "--help"}).out.find("FAULT -> DISABLED"), std::string::npos);
 }
 
 TEST_F(EndToEnd, StateCommandsThroughIsactlInOneRun) {
@@ -557,6 +574,52 @@ TEST_F(EndToEnd, AKilledOwnersSineStopsInsideTheSoftLimits) {
       seed, static_cast<long long>(delay.count()), *stopping_s, min_m * 1e3, max_m * 1e3);
   EXPECT_GE(min_m, kSoftMin_m) << "seed " << seed;
   EXPECT_LE(max_m, kSoftMax_m) << "seed " << seed;
+}
+
+// Issue 10 item 16: on a terminal, watch is one line rewritten in place, never wider than the
+// terminal (a wrapped line cannot be rewritten: the old 140-character line on an 80-column
+// terminal scrolled a line per refresh). isactl runs on a pseudo-terminal of 80 columns.
+TEST_F(EndToEnd, WatchOnATerminalIsOneLineRewrittenInPlace) {
+  start_service();
+  isa::client::Client observer(domain_);
+  ASSERT_TRUE(observer.wait_for_status(actuator_, 20s).has_value());
+  int master = -1;
+  winsize size{};
+  size.ws_col = 80;
+  size.ws_row = 24;
+  const pid_t pid = forkpty(&master, nullptr, nullptr, &size);
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const std::string domain = std::to_string(domain_);
+    const std::string actuator = id();
+    execl(ISACTL_EXE, ISACTL_EXE, "--domain", domain.c_str(), "--actuator", actuator.c_str(),
+          "watch", "--duration-s", "0.5", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  children_.push_back(pid);
+  std::string out;
+  char buffer[4096];
+  for (;;) {  // until isactl exits (EIO on the master)
+    const ssize_t n = read(master, buffer, sizeof buffer);
+    if (n <= 0) break;
+    out.append(buffer, static_cast<std::size_t>(n));
+  }
+  close(master);
+  const std::optional<int> status = wait_exit(pid, 10s);
+  ASSERT_TRUE(status.has_value());
+  std::erase(children_, pid);
+  EXPECT_EQ(WEXITSTATUS(*status), 0) << out;
+  const std::string rewrite = "\r\033[K";
+  std::size_t rewrites = 0;
+  for (std::size_t at = out.find(rewrite); at != std::string::npos;
+       at = out.find(rewrite, at + 1)) {
+    ++rewrites;
+    const std::size_t end = std::min(out.find('\r', at + 1), out.size());
+    EXPECT_LT(end - at - rewrite.size(), 80u) << "a line wider than the terminal: " << out;
+  }
+  EXPECT_GE(rewrites, 3u) << out;                                 // ~10 Hz for 0.5 s, and the last
+  EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;  // only the final newline
+  EXPECT_NE(out.find("disabled"), std::string::npos) << out;
 }
 
 }  // namespace
