@@ -214,9 +214,10 @@ TEST_F(RecordService, RecordsAStepOfTheRealServiceWithItsProvenance) {
 
   const std::string report = read_text(recorder_stdout);
   std::smatch summary, file_line;
-  ASSERT_TRUE(std::regex_search(report, summary,
-                                std::regex(R"(summary: actuator_id=1 name=rig samples=(\d+) )"
-                                           R"(lost=(\d+) gaps=(\d+) restarts=0 files=1)")))
+  ASSERT_TRUE(
+      std::regex_search(report, summary,
+                        std::regex(R"(summary: actuator_id=1 name=rig samples=(\d+) )"
+                                   R"(lost=(\d+) gaps=(\d+) restarts=0 silences=0 files=1)")))
       << report;
   ASSERT_TRUE(
       std::regex_search(report, file_line, std::regex(R"(file: actuator_id=1 path=(\S+))")));
