@@ -118,6 +118,10 @@ std::string status_text(const ActuatorInfo& info) {
                 isa::client::fault_text(s.active_faults).c_str(),
                 isa::client::fault_text(s.latched_faults).c_str());
   out += format("  owner       %s\n", owner_of(info).c_str());
+  if (const std::string conflict = conflict_of(info); !conflict.empty())
+    out += "  CONFLICT    " + conflict + "\n";
+  out += format("  service     %s pid %u (instance %016llx)\n", text_of(s.service_host).c_str(),
+                s.service_pid, static_cast<unsigned long long>(s.service_instance_id));
   if (s.rejected_setpoints > 0) {
     out += format("  setpoints   %llu rejected, the last from client %llu: %s\n",
                   static_cast<unsigned long long>(s.rejected_setpoints),
