@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -44,8 +45,9 @@ std::string read_text(const std::string& path) {
   return s.str();
 }
 
-// Spawns args (stdout to `stdout_path` if given); the pid, or -1.
-pid_t spawn(std::vector<std::string> args, const std::string& stdout_path = {}) {
+// Spawns args (stdout, stderr to the paths if given); the pid, or -1.
+pid_t spawn(std::vector<std::string> args, const std::string& stdout_path = {},
+            const std::string& stderr_path = {}) {
   std::vector<char*> argv;
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -53,6 +55,9 @@ pid_t spawn(std::vector<std::string> args, const std::string& stdout_path = {}) 
   posix_spawn_file_actions_init(&actions);
   if (!stdout_path.empty())
     posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, stdout_path.c_str(),
+                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (!stderr_path.empty())
+    posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, stderr_path.c_str(),
                                      O_WRONLY | O_CREAT | O_TRUNC, 0644);
   pid_t pid = -1;
   const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
@@ -268,4 +273,77 @@ TEST_F(RecordService, RecordsAStepOfTheRealServiceWithItsProvenance) {
 }
 
 }  // namespace
+// Issue 10 item 15: the service killed for 2.5 s and started again. isa-record says that the
+// source went silent and when it came back, counts the silence and the restart, and counts as
+// lost the new run's samples before the first one it received (the service numbers from 1);
+// the counts equal what its files show.
+TEST_F(RecordService, SaysWhenTheServiceGoesSilentAndCountsWhatARestartLost) {
+  service_pid_ = spawn({ISA_SERVICE_EXE, "--config", config_});
+  ASSERT_GT(service_pid_, 0);
+  const std::string out = directory_.path() + "/stdout.txt";
+  const std::string err = directory_.path() + "/stderr.txt";
+  recorder_pid_ = spawn({ISA_RECORD_EXE, "--domain", std::to_string(domain_), "--output",
+                         directory_.path() + "/rec/"},
+                        out, err);
+  ASSERT_GT(recorder_pid_, 0);
+  idl::Participant participant(domain_);
+  idl::Topic<isa_v2_Telemetry> telemetry_topic(participant);
+  idl::Reader<isa_v2_Telemetry> telemetry(participant, telemetry_topic, 64);
+  ASSERT_TRUE(wait_for(telemetry, participant, 20s, [](const isa_v2_Telemetry&) { return true; }));
+  std::this_thread::sleep_for(1500ms);  // recording
+  ASSERT_TRUE(stop(service_pid_, SIGKILL).has_value());
+  std::this_thread::sleep_for(2500ms);  // silent
+  service_pid_ = spawn({ISA_SERVICE_EXE, "--config", config_});
+  ASSERT_GT(service_pid_, 0);
+  ASSERT_TRUE(wait_for(telemetry, participant, 20s, [](const isa_v2_Telemetry& t) {
+    return t.sequence_number < 1000;  // the new run
+  }));
+  std::this_thread::sleep_for(1500ms);  // recording the new run
+  const std::optional<int> status = stop(recorder_pid_, SIGINT);
+  ASSERT_TRUE(status.has_value());
+  EXPECT_EQ(WEXITSTATUS(*status), 0);
+
+  const std::string notices = read_text(err);
+  EXPECT_TRUE(std::regex_search(
+      notices,
+      std::regex(R"(isa-record: actuator 1: no telemetry for 1\.\d s: the source is silent)")))
+      << notices;
+  std::smatch back;
+  ASSERT_TRUE(std::regex_search(
+      notices, back, std::regex(R"(isa-record: actuator 1: telemetry back after (\d+\.\d) s)")))
+      << notices;
+  EXPECT_GE(std::stod(back[1].str()), 2.5) << notices;
+  const std::string report = read_text(out);
+  std::smatch summary;
+  ASSERT_TRUE(std::regex_search(report, summary,
+                                std::regex(R"(samples=(\d+) lost=(\d+) gaps=(\d+) )"
+                                           R"(restarts=1 silences=1 files=(\d+))")))
+      << report;
+  // The files in the order of their index hold the rows in arrival order.
+  std::vector<std::string> names;
+  for (const auto& entry : std::filesystem::directory_iterator(directory_.path() + "/rec"))
+    names.push_back(entry.path().string());
+  std::sort(names.begin(), names.end());
+  std::uint64_t rows = 0;
+  std::vector<std::uint64_t> sequence;
+  for (const std::string& name : names) {
+    const test::ParsedRecording file = test::parse_recording(name);
+    rows += file.rows.size();
+    sequence.insert(sequence.end(), file.sequence_numbers.begin(), file.sequence_numbers.end());
+  }
+  const test::FileGaps gaps = test::count_file_gaps(sequence);
+  EXPECT_EQ(std::stoull(summary[1].str()), rows);
+  EXPECT_EQ(std::stoull(summary[2].str()), gaps.lost);
+  EXPECT_EQ(std::stoull(summary[3].str()), gaps.gaps);
+  // The first sample after the restart, and what it says was lost before it.
+  const auto restart = std::adjacent_find(sequence.begin(), sequence.end(),
+                                          [](std::uint64_t a, std::uint64_t b) { return b < a; });
+  ASSERT_NE(restart, sequence.end());
+  std::printf("first sample after the restart: %llu (so %llu lost); summary lost=%s gaps=%s\n",
+              static_cast<unsigned long long>(*(restart + 1)),
+              static_cast<unsigned long long>(*(restart + 1) - 1), summary[2].str().c_str(),
+              summary[3].str().c_str());
+  EXPECT_GE(std::stoull(summary[2].str()), *(restart + 1) - 1);
+}
+
 }  // namespace isa::record
