@@ -339,10 +339,12 @@ TEST_F(RecordService, SaysWhenTheServiceGoesSilentAndCountsWhatARestartLost) {
   const auto restart = std::adjacent_find(sequence.begin(), sequence.end(),
                                           [](std::uint64_t a, std::uint64_t b) { return b < a; });
   ASSERT_NE(restart, sequence.end());
-  std::printf("first sample after the restart: %llu (so %llu lost); summary lost=%s gaps=%s\n",
-              static_cast<unsigned long long>(*(restart + 1)),
-              static_cast<unsigned long long>(*(restart + 1) - 1), summary[2].str().c_str(),
-              summary[3].str().c_str());
+  std::printf(
+      "telemetry back after %s s; first sample after the restart: %llu (so %llu lost); summary "
+      "lost=%s gaps=%s\n",
+      back[1].str().c_str(), static_cast<unsigned long long>(*(restart + 1)),
+      static_cast<unsigned long long>(*(restart + 1) - 1), summary[2].str().c_str(),
+      summary[3].str().c_str());
   EXPECT_GE(std::stoull(summary[2].str()), *(restart + 1) - 1);
 }
 
