@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <initializer_list>
 #include <numbers>
 
 namespace isactl {
@@ -17,13 +18,20 @@ std::string shown(double value) {
   return text;
 }
 
+// The messages are appended piece by piece (GCC 12 warns falsely, -Wrestrict, on chains of
+// `"literal" + std::string`).
+std::string joined(std::initializer_list<std::string_view> parts) {
+  std::string text;
+  for (const std::string_view part : parts) text.append(part);
+  return text;
+}
+
 [[noreturn]] void reject(std::string_view flag, double value, std::string_view allowed) {
-  throw UsageError(std::string(flag) + " = " + shown(value) + " is outside " +
-                   std::string(allowed));
+  throw UsageError(joined({flag, " = ", shown(value), " is outside ", allowed}));
 }
 
 std::string interval(double min, double max, std::string_view unit) {
-  return "[" + shown(min) + ", " + shown(max) + "]" + (unit.empty() ? "" : " ") + std::string(unit);
+  return joined({"[", shown(min), ", ", shown(max), "]", unit.empty() ? "" : " ", unit});
 }
 
 void require_finite(std::string_view flag, double value) {
@@ -42,7 +50,7 @@ double number_of(std::string_view flag, std::string_view text) {
   const char* end = text.data() + text.size();
   const auto [stop, error] = std::from_chars(text.data(), end, value);
   if (text.empty() || error != std::errc() || stop != end || !std::isfinite(value))
-    throw UsageError(std::string(flag) + " = \"" + std::string(text) + "\" is not a finite number");
+    throw UsageError(joined({flag, " = \"", text, "\" is not a finite number"}));
   return value;
 }
 
@@ -92,7 +100,7 @@ double non_negative_s(std::string_view flag, double s) {
 
 double positive_s_below(std::string_view flag, double s, double max_s) {
   require_finite(flag, s);
-  if (!(s > 0.0 && s < max_s)) reject(flag, s, "(0, " + shown(max_s) + ") s");
+  if (!(s > 0.0 && s < max_s)) reject(flag, s, joined({"(0, ", shown(max_s), ") s"}));
   return s;
 }
 
@@ -104,8 +112,8 @@ double within(std::string_view flag, double value, ranges::Range range, std::str
 
 std::uint32_t count_in(std::string_view flag, long long value, long long min, long long max) {
   if (value < min || value > max) {
-    throw UsageError(std::string(flag) + " = " + std::to_string(value) + " is outside [" +
-                     std::to_string(min) + ", " + std::to_string(max) + "]");
+    throw UsageError(joined({flag, " = ", std::to_string(value), " is outside [",
+                             std::to_string(min), ", ", std::to_string(max), "]"}));
   }
   return static_cast<std::uint32_t>(value);
 }
