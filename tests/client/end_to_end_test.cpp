@@ -2,16 +2,20 @@
 // loopback domain, 131..160) driven through the client library and the real isactl binary.
 // Every process a test starts is killed in TearDown.
 #include <gtest/gtest.h>
+#include <pty.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <numbers>
+#include <random>
 #include <regex>
 #include <thread>
 
+#include "fake_service.hpp"
 #include "isa/client/client.hpp"
 #include "isa/client/setpoint_stream.hpp"
 #include "isa/client/telemetry_subscription.hpp"
@@ -163,8 +167,23 @@ TEST_F(EndToEnd, NoServiceTimesOut) {
 TEST_F(EndToEnd, UsageErrorsNameTheFlag) {
   const Completed r = isactl({"--actuator", id(), "move", "--to-mm", "nan"});
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("--to-mm = nan"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--to-mm = \"nan\""), std::string::npos) << r.err;
   EXPECT_EQ(isactl({"move"}).exit_code, 2);  // --to-mm is required
+}
+
+// Issue 10 item 14: each state command's help says its transition; every command's help shows
+// the global flags, which may come after the command.
+TEST_F(EndToEnd, CommandHelpShowsTransitionAndGlobalFlags) {
+  const Completed enable = isactl({"enable", "--help"});
+  EXPECT_EQ(enable.exit_code, 0) << enable.err;
+  EXPECT_NE(enable.out.find("DISABLED -> HOLD"), std::string::npos) << enable.out;
+  EXPECT_NE(enable.out.find("Global flags (before or after the command)"), std::string::npos)
+      << enable.out;
+  const Completed quick_stop = isactl({"quick-stop", "--help"});
+  EXPECT_NE(quick_stop.out.find("ACTIVE -> STOPPING (fastest deceleration) -> HOLD"),
+            std::string::npos)
+      << quick_stop.out;
+  EXPECT_NE(isactl({"reset", "--help"}).out.find("FAULT -> DISABLED"), std::string::npos);
 }
 
 TEST_F(EndToEnd, StateCommandsThroughIsactlInOneRun) {
@@ -187,11 +206,19 @@ TEST_F(EndToEnd, StateCommandsThroughIsactlInOneRun) {
 
 TEST_F(EndToEnd, TuneThroughIsactl) {
   start_service();
-  // lambda 400 Hz is beyond the allowed 150 Hz: the service's reason names the field.
+  // lambda 400 Hz is beyond the allowed 150 Hz: isactl refuses it from the shared range
+  // table, in Hz as typed, before sending (issue 10 item 14).
   const Completed bad =
       isactl({"--actuator", id(), "--timeout-s", "20", "--claim", "tune", "--lambda-hz", "400"});
-  EXPECT_EQ(bad.exit_code, 3) << bad.err;
-  EXPECT_NE(bad.err.find("lambda_rad_s"), std::string::npos) << bad.err;
+  EXPECT_EQ(bad.exit_code, 2) << bad.err;
+  EXPECT_NE(bad.err.find("--lambda-hz = 400 is outside [0.000159155, 150] Hz"), std::string::npos)
+      << bad.err;
+  // NaN is no "not given" marker (item 10): refused, nothing changed.
+  const Completed nan =
+      isactl({"--actuator", id(), "--claim", "tune", "--lambda-hz", "nan", "--eta-m-s3", "400"});
+  EXPECT_EQ(nan.exit_code, 2) << nan.err;
+  EXPECT_NE(nan.err.find("--lambda-hz = \"nan\" is not a finite number"), std::string::npos)
+      << nan.err;
 
   const Completed good = isactl({"--actuator", id(), "--claim", "tune", "--lambda-hz", "40"});
   EXPECT_EQ(good.exit_code, 0) << good.err;
@@ -379,6 +406,225 @@ TEST_F(EndToEnd, KilledOwnersLeaseFreesTheActuator) {
   EXPECT_EQ(owner_id(), 0u) << "still owned " << freed_s << " s after SIGKILL";
   std::printf("lease freed the actuator %.2f s after SIGKILL of its owner\n", freed_s);
   EXPECT_EQ(observer.claim(actuator_, 10s).code, isa_v2_RESULT_ACCEPTED);
+}
+
+// Issue 10 item 8: a step into a following-error fault (6 -> 94 mm) is a failure: exit 6, the
+// fault and its reason, no step metrics (before: "step: completed", "rise nan ms", exit 0).
+TEST_F(EndToEnd, AStepThatEndsInAFaultFails) {
+  start_service();
+  const Completed r = isactl({"--actuator", id(), "--timeout-s", "20", "run", "claim", "enable",
+                              "activate", "move --to-mm 6", "step --to-mm 94"});
+  EXPECT_EQ(r.exit_code, 6) << r.err << r.out;
+  EXPECT_NE(r.err.find("step: the actuator went to FAULT: following_error"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("following error"), std::string::npos) << r.err;  // the service's reason
+  EXPECT_EQ(r.out.find("nan"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("step: completed"), std::string::npos) << r.out;
+  // Item 16: watch shows the latched fault once its cause has gone, with a short duration.
+  const Completed w = isactl({"--actuator", id(), "watch", "--duration-s", "0.2"});
+  EXPECT_EQ(w.exit_code, 0) << w.err;
+  EXPECT_NE(w.out.find(" fault "), std::string::npos) << w.out;
+  EXPECT_NE(w.out.find("latched following_error"), std::string::npos) << w.out;
+}
+
+// Issue 10 item 12: a move waits for its own expected duration plus --timeout-s (10 mm at
+// 5 mm/s: 2 s, with --timeout-s 1; before: exit 4 after 1 s).
+TEST_F(EndToEnd, AMoveWaitsForItsOwnDuration) {
+  start_service();
+  isa::client::Client observer(domain_);
+  ASSERT_TRUE(observer.wait_for_status(actuator_, 20s).has_value());
+  const Completed r =
+      isactl({"--actuator", id(), "--timeout-s", "1", "run", "claim", "enable", "activate",
+              "move --to-mm 40", "move --to-mm 50 --max-velocity-mm-s 5"});
+  EXPECT_EQ(r.exit_code, 0) << r.err << r.out;
+  EXPECT_NE(r.out.find("step 40."), std::string::npos) << r.out;
+}
+
+// Issue 10 items 13/14: global flags after the command; one prefix per message; an unknown
+// actuator in watch exits 5; ids beyond the service's range refused.
+TEST_F(EndToEnd, GlobalFlagsAfterTheCommandAndPlainMessages) {
+  start_service();
+  const Completed status = isactl({"status", "--actuator", id(), "--timeout-s", "20"});
+  EXPECT_EQ(status.exit_code, 0) << status.err;
+  EXPECT_NE(status.out.find("actuator " + id() + " (rig)"), std::string::npos) << status.out;
+
+  const Completed missing = isactl({"status"});
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_EQ(missing.err, "isactl: status: --actuator <id> is required by status\n");
+
+  const Completed unknown =
+      isactl({"--actuator", std::to_string(actuator_ + 1), "--timeout-s", "1", "watch"});
+  EXPECT_EQ(unknown.exit_code, 5) << unknown.err << unknown.out;
+  EXPECT_EQ(unknown.out, "");
+
+  const Completed beyond = isactl({"--actuator", "2147483648", "status"});
+  EXPECT_EQ(beyond.exit_code, 2);
+  EXPECT_NE(beyond.err.find("--actuator = 2147483648 is outside [1, 2147483647]"),
+            std::string::npos)
+      << beyond.err;
+
+  const Completed typo = isactl({"--actuator", id(), "run", "claim", "stpe --to-mm 3"});
+  EXPECT_EQ(typo.exit_code, 2);
+  EXPECT_NE(typo.err.find("unknown command \"stpe\""), std::string::npos) << typo.err;
+}
+
+// Issue 10 item 1 (client side): two services hosting one id: `isactl list` says so.
+TEST_F(EndToEnd, ListShowsTwoServicesHostingOneId) {
+  std::ofstream(base_ + "-2.yaml") << read_text(base_ + ".yaml");
+  start_service();
+  start_service("-2.yaml");
+  isa::client::Client observer(domain_);
+  ASSERT_TRUE(observer.wait_for_status(actuator_, 20s).has_value());
+  std::this_thread::sleep_for(1s);  // both services up
+  const Completed r = isactl({"--timeout-s", "20", "list"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("CONFLICT: "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("pid "), std::string::npos) << r.out;
+}
+
+// Issue 10 item 22 (client side): `isactl stop-all` and `isactl --actuator N estop` over
+// isa/v2/all_stop, no claim, each answer printed; against the fake service (tests/client),
+// which answers for two actuators and rejects the second's single estop.
+TEST_F(EndToEnd, IsactlStopAllAndEstopPrintEveryAnswer) {
+  const std::uint32_t second = actuator_ + 1;
+  isa::client::test::FakeService service(
+      domain_, nullptr, nullptr, nullptr, [&](const isa_v2_AllStop& stop) {
+        std::vector<isa_v2_AllStopResult> answers;
+        for (const std::uint32_t id : {actuator_, second}) {
+          if (stop.actuator_id != isa_v2_ALL_ACTUATORS && stop.actuator_id != id) continue;
+          isa_v2_AllStopResult r{};
+          r.actuator_id = id;
+          r.client_id = stop.client_id;
+          r.request_id = stop.request_id;
+          const bool refuse = stop.actuator_id == second;
+          r.code = refuse ? isa_v2_RESULT_REJECTED_STATE : isa_v2_RESULT_ACCEPTED;
+          r.state_before = isa_v2_STATE_ACTIVE;
+          r.state_after = refuse ? isa_v2_STATE_ACTIVE : isa_v2_STATE_STOPPING;
+          if (refuse) std::snprintf(r.reason, sizeof r.reason, "refused by the fake");
+          answers.push_back(r);
+        }
+        return answers;
+      });
+  service.publish_status(actuator_);
+  service.publish_status(second);
+  const Completed all = isactl({"--timeout-s", "10", "stop-all"});
+  EXPECT_EQ(all.exit_code, 0) << all.err;
+  EXPECT_NE(all.out.find("stop-all: actuator " + id() + " active -> stopping"), std::string::npos)
+      << all.out;
+  EXPECT_NE(all.out.find("stop-all: actuator " + std::to_string(second) + " active -> stopping"),
+            std::string::npos)
+      << all.out;
+  const Completed one = isactl({"--actuator", std::to_string(second), "--json", "estop"});
+  EXPECT_EQ(one.exit_code, 3) << one.err;
+  EXPECT_NE(one.out.find("\"command\":\"estop\",\"actuator_id\":" + std::to_string(second) +
+                         ",\"code\":\"rejected_state\",\"reason\":\"refused by the fake\""),
+            std::string::npos)
+      << one.out;
+  EXPECT_EQ(isactl({"estop"}).exit_code, 2);  // estop needs --actuator
+}
+
+// Docs (issue 10): the owner of a fast sine over most of the stroke (10..90 mm, 0.5 Hz: up to
+// 126 mm/s, slow enough that a loaded host's late loop does not trip the 5 mm following-error
+// limit) is SIGKILLed at a seeded moment; when its lease runs out the service stops the
+// motion (STOPPING at the configured 2 m/s^2, then HOLD). Measured and printed: the time from
+// the kill to STOPPING; asserted: the piston never leaves the soft limits (5..95 mm in the
+// sample configuration) on the way.
+TEST_F(EndToEnd, AKilledOwnersSineStopsInsideTheSoftLimits) {
+  constexpr double kSoftMin_m = 0.005, kSoftMax_m = 0.095;
+  start_service();
+  isa::client::Client observer(domain_, "observer");
+  isa::client::TelemetrySubscription telemetry(observer, {actuator_});
+  ASSERT_TRUE(observer.wait_for_status(actuator_, 20s).has_value());
+  const pid_t owner =
+      start_isactl({"--actuator", id(), "--timeout-s", "20", "run", "claim", "enable", "activate",
+                    "move --to-mm 50", "sine --centre-mm 50 --amplitude-mm 40 --frequency-hz 0.5"});
+  // Wait until the sine runs (the demand leaves 50 mm by more than 10 mm), then a seeded delay.
+  const unsigned seed = 20261218u + static_cast<unsigned>(actuator_);
+  const auto delay = std::chrono::milliseconds(std::mt19937(seed)() % 1400);
+  const auto sine_deadline = Clock::now() + 20s;
+  bool running = false;
+  while (!running && Clock::now() < sine_deadline) {
+    telemetry.wait(50ms);
+    for (auto batch = telemetry.take(); !batch.empty(); batch = telemetry.take())
+      for (const isa_v2_Telemetry& t : batch)
+        running = running || std::abs(t.demand_position_m - 0.050) > 0.010;
+  }
+  ASSERT_TRUE(running) << read_text(base_ + ".err");
+  std::this_thread::sleep_for(delay);
+  ASSERT_EQ(kill(owner, SIGKILL), 0);
+  const auto killed = Clock::now();
+  std::optional<double> stopping_s;
+  bool hold = false;
+  std::uint32_t faults = 0;  // a FAULT instead of the lease's stop: which
+  double min_m = 1.0, max_m = 0.0;
+  while (!hold && Clock::now() < killed + 10s) {
+    telemetry.wait(20ms);
+    for (auto batch = telemetry.take(); !batch.empty(); batch = telemetry.take()) {
+      for (const isa_v2_Telemetry& t : batch) {
+        if (t.state == isa_v2_STATE_FAULT) faults |= t.active_faults | 0x80000000u;
+        min_m = std::min(min_m, t.piston_position_m);
+        max_m = std::max(max_m, t.piston_position_m);
+        if (t.state == isa_v2_STATE_STOPPING && !stopping_s)
+          stopping_s = std::chrono::duration<double>(Clock::now() - killed).count();
+        hold = hold || (stopping_s && t.state == isa_v2_STATE_HOLD);
+      }
+    }
+  }
+  ASSERT_TRUE(stopping_s.has_value())
+      << "seed " << seed << (faults ? ": the actuator went to FAULT, " : "")
+      << (faults ? isa::client::fault_text(faults & 0x7fffffffu) : "");
+  EXPECT_TRUE(hold) << "seed " << seed;
+  std::printf(
+      "seed %u: kill %lld ms into the sine; STOPPING %.2f s after SIGKILL; piston %.2f..%.2f mm\n",
+      seed, static_cast<long long>(delay.count()), *stopping_s, min_m * 1e3, max_m * 1e3);
+  EXPECT_GE(min_m, kSoftMin_m) << "seed " << seed;
+  EXPECT_LE(max_m, kSoftMax_m) << "seed " << seed;
+}
+
+// Issue 10 item 16: on a terminal, watch is one line rewritten in place, never wider than the
+// terminal (a wrapped line cannot be rewritten: the old 140-character line on an 80-column
+// terminal scrolled a line per refresh). isactl runs on a pseudo-terminal of 80 columns.
+TEST_F(EndToEnd, WatchOnATerminalIsOneLineRewrittenInPlace) {
+  start_service();
+  isa::client::Client observer(domain_);
+  ASSERT_TRUE(observer.wait_for_status(actuator_, 20s).has_value());
+  int master = -1;
+  winsize size{};
+  size.ws_col = 80;
+  size.ws_row = 24;
+  const pid_t pid = forkpty(&master, nullptr, nullptr, &size);
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const std::string domain = std::to_string(domain_);
+    const std::string actuator = id();
+    execl(ISACTL_EXE, ISACTL_EXE, "--domain", domain.c_str(), "--actuator", actuator.c_str(),
+          "watch", "--duration-s", "0.5", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  children_.push_back(pid);
+  std::string out;
+  char buffer[4096];
+  for (;;) {  // until isactl exits (EIO on the master)
+    const ssize_t n = read(master, buffer, sizeof buffer);
+    if (n <= 0) break;
+    out.append(buffer, static_cast<std::size_t>(n));
+  }
+  close(master);
+  const std::optional<int> status = wait_exit(pid, 10s);
+  ASSERT_TRUE(status.has_value());
+  std::erase(children_, pid);
+  EXPECT_EQ(WEXITSTATUS(*status), 0) << out;
+  const std::string rewrite = "\r\033[K";
+  std::size_t rewrites = 0;
+  for (std::size_t at = out.find(rewrite); at != std::string::npos;
+       at = out.find(rewrite, at + 1)) {
+    ++rewrites;
+    const std::size_t end = std::min(out.find('\r', at + 1), out.size());
+    EXPECT_LT(end - at - rewrite.size(), 80u) << "a line wider than the terminal: " << out;
+  }
+  EXPECT_GE(rewrites, 3u) << out;                                 // ~10 Hz for 0.5 s, and the last
+  EXPECT_EQ(std::count(out.begin(), out.end(), '\n'), 1) << out;  // only the final newline
+  EXPECT_NE(out.find("disabled"), std::string::npos) << out;
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include <set>
 
 #include "isa/config/yaml_loader.hpp"
+#include "isa/idl/ranges.hpp"
 #include "isa/plant/parameter_file.hpp"
 
 namespace isa::service {
@@ -78,7 +79,7 @@ void load(const YAML::Node& node, const std::string& root_path, Problems& proble
 
 // Every key of an actuator entry; `plant_parameters` is the file's name as written.
 void describe_actuator(ActuatorConfig& a, int& id, std::string& plant_parameters, FieldVisitor& v) {
-  v.integer("id", id, {1.0, 2147483647.0});
+  v.integer("id", id, {idl::ranges::kActuatorId.min, idl::ranges::kActuatorId.max});
   v.text("name", a.name);
   v.word("backend", kBackendWords, a.backend);
   v.text("plant_parameters", plant_parameters);
@@ -86,7 +87,8 @@ void describe_actuator(ActuatorConfig& a, int& id, std::string& plant_parameters
   section(v, "tuning", [&] {
     v.word("controller", kControllerWords, a.tuning.controller);
     v.word("demand_source", kDemandSourceWords, a.tuning.demand_source);
-    v.number("lambda_max_rad_s", a.tuning.lambda_max_rad_s, {1e-3, 942.4777960769379});
+    v.number("lambda_max_rad_s", a.tuning.lambda_max_rad_s,
+             {1e-3, idl::ranges::kSmcLambda_rad_s.max});
     section(v, "smc", [&] {
       a.tuning.smc.describe(v);
       v.word("inversion", kInversionWords, a.tuning.smc.inversion);

@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "isa/config/field_visitor.hpp"
+#include "isa/idl/ranges.hpp"
 
 namespace isa::control {
 
@@ -33,8 +34,9 @@ struct SmcTuning {
   GainInversionKind inversion = GainInversionKind::kPiecewise;
 
   // Above this the valve (200 Hz, its 0.2 ms delay) makes the loop unstable long before; the
-  // range still lets a user find the limit (paper: 50-55 Hz).
-  static constexpr double kMaxLambda_rad_s = 2.0 * std::numbers::pi * 150.0;
+  // range still lets a user find the limit (paper: 50-55 Hz). Shared with the clients
+  // (isa/idl/ranges.hpp).
+  static constexpr double kMaxLambda_rad_s = idl::ranges::kSmcLambda_rad_s.max;
 
   // Describes the numeric fields with their ranges (YAML loading and validation share it);
   // `inversion` is a named choice, loaded by the configuration readers.
