@@ -141,8 +141,11 @@ class StallFault : public ::testing::TestWithParam<const char*> {};
 // the simulated plant; 9 ms is below the limit on either.
 TEST_P(StallFault, AStallBeyondMaxStallIsAnOverrunOnlyOnHardware) {
   const std::string backend = GetParam();
-  const service::ServiceConfig config = service::parse_service_config(
-      testing::sample_config_text("backend: simulated", "backend: " + backend), "test", ".");
+  service::ServiceConfig config =
+      service::parse_service_config(testing::sample_config_text(), "test", ".");
+  // The configuration refuses `backend: hardware` until a link exists; the stall policy only
+  // reads the kind, so the test sets it on the parsed configuration (the plant stays).
+  if (backend == "hardware") config.actuators.at(0).backend = service::BackendKind::kHardware;
   Actuator actuator(config.actuators.at(0), config.rt);
   actuator.mode_in.write(ModeCommand{service::State::kDisabled, 1, 2.0});
   TelemetrySample sample;
