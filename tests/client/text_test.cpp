@@ -53,6 +53,8 @@ TEST(ClientText, FaultBits) {
   EXPECT_EQ(isa::client::fault_text(isa_v2_FAULT_FOLLOWING_ERROR | isa_v2_FAULT_RT_OVERRUN),
             "following_error|rt_overrun");
   EXPECT_EQ(isa::client::fault_text(isa_v2_FAULT_SPOOL_SENSOR | 0x10000u), "spool_sensor|0x10000");
+  EXPECT_EQ(isa::client::fault_text(isa_v2_FAULT_SUSTAINED_OSCILLATION), "sustained_oscillation");
+  EXPECT_EQ(isa::client::to_text(isa_v2_RESULT_REJECTED_CONFLICT), "rejected_conflict");
 }
 
 TEST(ClientText, BoundedStringsAreCutAtTheirEnd) {

@@ -8,10 +8,12 @@ namespace isa::client {
 namespace {
 
 // Enumerations are ordinal on the wire (isa.idl): the names are listed in that order.
-constexpr std::array<std::string_view, 9> kResultCodes{
+constexpr std::array<std::string_view, 10> kResultCodes{
     "accepted",           "completed",        "rejected_not_owner",
     "rejected_state",     "rejected_invalid", "rejected_unknown_actuator",
-    "rejected_duplicate", "rejected_busy",    "aborted"};
+    "rejected_duplicate", "rejected_busy",    "aborted",
+    "rejected_conflict"};
+static_assert(kResultCodes.size() == isa_v2_RESULT_REJECTED_CONFLICT + 1);
 constexpr std::array<std::string_view, 6> kStates{"init",   "disabled", "hold",
                                                   "active", "stopping", "fault"};
 constexpr std::array<std::string_view, 6> kStateCommands{"enable",  "hold",       "activate",
@@ -26,7 +28,7 @@ struct FaultName {
   std::uint32_t bit;
   std::string_view name;
 };
-constexpr std::array<FaultName, 11> kFaults{{
+constexpr std::array<FaultName, 12> kFaults{{
     {isa_v2_FAULT_FOLLOWING_ERROR, "following_error"},
     {isa_v2_FAULT_SUPPLY_PRESSURE_LOSS, "supply_pressure_loss"},
     {isa_v2_FAULT_POSITION_SENSOR, "position_sensor"},
@@ -38,6 +40,7 @@ constexpr std::array<FaultName, 11> kFaults{{
     {isa_v2_FAULT_CONTROLLER_OUTPUT, "controller_output"},
     {isa_v2_FAULT_BACKEND_LINK, "backend_link"},
     {isa_v2_FAULT_RT_OVERRUN, "rt_overrun"},
+    {isa_v2_FAULT_SUSTAINED_OSCILLATION, "sustained_oscillation"},
 }};
 
 template <std::size_t N>

@@ -77,7 +77,7 @@ void legend(Block& block) {
              "0x1=following_error 0x2=supply_pressure_loss 0x4=position_sensor "
              "0x8=spool_sensor 0x10=force_sensor 0x20=pressure_sensor 0x40=hard_stroke_limit "
              "0x80=estimator_diverged 0x100=controller_output 0x200=backend_link "
-             "0x400=rt_overrun");
+             "0x400=rt_overrun 0x800=sustained_oscillation");
   block.line("bits limit_flags", "0x1=spool_saturated 0x2=soft_stroke 0x4=setpoint_stale");
 }
 
