@@ -12,10 +12,6 @@ namespace {
 
 constexpr std::uint64_t kOwnerId = 0x0a11'0001, kOperatorId = 0x0a11'0002;
 
-bool contains(const char* text, const std::string& part) {
-  return std::strstr(text, part.c_str()) != nullptr;
-}
-
 TEST_F(ServiceProcess, AllStopFromAnyClientBringsAnOwnedMotionToHold) {
   start_service();
   TestClient owner(domain_, kOwnerId, "all-stop-owner");

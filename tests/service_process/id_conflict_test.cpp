@@ -15,10 +15,6 @@ namespace {
 
 constexpr std::uint64_t kOwnerId = 0x0c0f'0001, kOtherId = 0x0c0f'0002;
 
-bool contains(const char* text, const std::string& part) {
-  return std::strstr(text, part.c_str()) != nullptr;
-}
-
 TEST_F(ServiceProcess, SameActuatorIdOnTwoServicesIsRefusedByBothAndStopsTheMotion) {
   start_service();
   TestClient owner(domain_, kOwnerId, "conflict-owner");

@@ -19,6 +19,36 @@ isa_v2_MotionCommand move_to(double target_m) {
   return c;
 }
 
+// The quick start's sweep (tools/run-demo.sh): 0.5 mm, 5-80 Hz, at 34 mm. Its top frequencies
+// are beyond the force limit, where the spool sits at its ends much of the time and the mean
+// drifts; that is the demand's doing, not a limit cycle, and must not trip the
+// sustained-oscillation check (it did: "~140 Hz, error 1.2 mm, spool at its ends 26.5%").
+TEST_F(ServiceProcess, ASweepToTheForceLimitCompletesWithoutAFault) {
+  start_service();
+  TestClient client(domain_, kClientId, "sweep-test");
+  ASSERT_TRUE(client.connect(20s));
+  ASSERT_TRUE(client.claim_and_activate());
+  auto end = client.motion(move_to(0.034), true);
+  ASSERT_TRUE(end);
+  ASSERT_EQ(end->code, isa_v2_RESULT_COMPLETED) << end->reason;
+  isa_v2_MotionCommand sweep{};
+  sweep.kind = isa_v2_MOTION_SWEEP;
+  sweep.centre_position_m = 0.034;
+  sweep.amplitude_m = 0.5e-3;
+  sweep.start_frequency_Hz = 5.0;
+  sweep.stop_frequency_Hz = 80.0;
+  sweep.frequency_count = 10;
+  sweep.settle_cycles = 3;  // isactl's defaults
+  sweep.measure_cycles = 5;
+  end = client.motion(sweep, true, 60s);
+  ASSERT_TRUE(end);
+  ASSERT_EQ(end->code, isa_v2_RESULT_COMPLETED) << end->reason;
+  EXPECT_EQ(end->sweep.size(), 10u);
+  EXPECT_TRUE(client.wait_status(5s, [](const isa_v2_Status& st) {
+    return st.state == isa_v2_STATE_ACTIVE && st.latched_faults == 0;
+  }));
+}
+
 TEST_F(ServiceProcess, MoveToReachesTheTargetAndASweepReportsItsResponse) {
   start_service();
   TestClient client(domain_, kClientId, "motion-test");

@@ -16,6 +16,7 @@
 
 #include <chrono>
 #include <cstdint>
+#include <cstring>
 #include <functional>
 #include <optional>
 #include <string>
@@ -32,6 +33,10 @@ using namespace std::chrono_literals;
 extern const std::uint32_t kActuatorId;
 
 std::string read_text_file(const std::string& path);
+// Whether a bounded IDL string (a reason, a name) contains `part`.
+inline bool contains(const char* text, const std::string& part) {
+  return std::strstr(text, part.c_str()) != nullptr;
+}
 // Spawns argv with the current environment; the pid, or -1.
 pid_t spawn(const std::vector<std::string>& args);
 // Waits for the child to exit, up to `timeout`; its wait status, or nullopt on timeout.

@@ -239,7 +239,8 @@ void Actuator::step(const rt::CycleInfo& info, service::FaultSet loop_faults,
   }
   const service::FaultSet faults =
       monitor_.step(frame, estimate, pipeline_.output().demand, spool_command_m_,
-                    service::loop_closed(mode_.state) && !fault_latched_, sensor_dt) |
+                    service::loop_closed(mode_.state) && !fault_latched_, sensor_dt,
+                    pipeline_.motion().demand_oscillates()) |
       loop_faults;
   if (faults != 0) {
     latch_fault(faults, estimate);

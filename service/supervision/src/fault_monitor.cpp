@@ -127,7 +127,7 @@ FaultMonitor::FaultMonitor(const service::Supervision& limits, const plant::Plan
 
 FaultSet FaultMonitor::step(const plant::SensorFrame& frame, const control::StateEstimate& estimate,
                             const control::Demand& demand, double spool_command_m, bool loop_closed,
-                            double dt_s) {
+                            double dt_s, bool demand_oscillates) {
   const double dt = std::isfinite(dt_s) && dt_s > 0.0 ? dt_s : period_s_;
   FaultSet faults = 0;
 
@@ -164,7 +164,8 @@ FaultSet FaultMonitor::step(const plant::SensorFrame& frame, const control::Stat
     faults |= bit(Fault::kPositionSensor);
   }
 
-  if (oscillation_.step(following_error_m_, spool_command_m, loop_closed, dt)) {
+  if (oscillation_.step(following_error_m_, spool_command_m, loop_closed && !demand_oscillates,
+                        dt)) {
     faults |= bit(Fault::kSustainedOscillation);
   }
 

@@ -111,6 +111,10 @@ class MotionRunner {
   MotionPhase phase() const { return phase_; }
   std::uint64_t tag() const { return tag_; }
   const char* reason() const { return reason_; }
+  // A SINE or SWEEP is running: the demand oscillates by design.
+  bool demand_oscillates() const {
+    return phase_ == MotionPhase::kRunning && (drive_ == Drive::kSine || drive_ == Drive::kSweep);
+  }
   // Waiting or running: the motion owns the demand (or will).
   bool busy() const { return phase_ == MotionPhase::kWaiting || phase_ == MotionPhase::kRunning; }
   // The last sweep's points (complete once it COMPLETED).

@@ -71,11 +71,18 @@ class FaultMonitor {
                double period_s);
 
   // RT-safe. One control cycle of dt_s: the frame read, the estimate and demand of this
-  // cycle, the spool command the controller produced (0 when the loop is open), and whether
-  // the loop is closed. Returns the fault causes present now.
+  // cycle, the spool command the controller produced (0 when the loop is open), whether the
+  // loop is closed, and whether the demand itself oscillates (a SINE or SWEEP motion runs).
+  // Returns the fault causes present now.
+  //
+  // While the demand oscillates, the sustained-oscillation check is not judged: a sweep into
+  // the force limit drives the spool end to end at its own frequency and lets the mean drift
+  // (the quick start's 0.5 mm sweep at 34 mm tripped it at 80 Hz: 26% of the cycles at the
+  // ends, error 1.2 mm), which is the demand's doing, not a limit cycle. The following-error
+  // check still guards such a motion.
   service::FaultSet step(const plant::SensorFrame& frame, const control::StateEstimate& estimate,
                          const control::Demand& demand, double spool_command_m, bool loop_closed,
-                         double dt_s);
+                         double dt_s, bool demand_oscillates = false);
 
   // RT-safe: every timer back to zero and the first fault forgotten; call it when the state
   // machine leaves FAULT (a RESET, which needed step() to return no cause).
