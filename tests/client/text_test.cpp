@@ -13,12 +13,13 @@ using isa::client::to_text;
 
 TEST(ClientText, EveryResultCodeHasItsOwnName) {
   std::set<std::string> names;
-  for (int c = isa_v2_RESULT_ACCEPTED; c <= isa_v2_RESULT_ABORTED; ++c)
+  for (int c = isa_v2_RESULT_ACCEPTED; c <= isa_v2_RESULT_REJECTED_CONFLICT; ++c)
     names.insert(to_text(static_cast<isa_v2_ResultCode>(c)));
-  EXPECT_EQ(names.size(), 9u);
+  EXPECT_EQ(names.size(), 10u);
   EXPECT_EQ(to_text(isa_v2_RESULT_REJECTED_NOT_OWNER), "rejected_not_owner");
   EXPECT_EQ(to_text(isa_v2_RESULT_ABORTED), "aborted");
-  EXPECT_EQ(to_text(static_cast<isa_v2_ResultCode>(9)), "unknown(9)");
+  EXPECT_EQ(to_text(isa_v2_RESULT_REJECTED_CONFLICT), "rejected_conflict");
+  EXPECT_EQ(to_text(static_cast<isa_v2_ResultCode>(10)), "unknown(10)");
 }
 
 TEST(ClientText, StatesAndOutOfRangeValues) {
@@ -54,7 +55,6 @@ TEST(ClientText, FaultBits) {
             "following_error|rt_overrun");
   EXPECT_EQ(isa::client::fault_text(isa_v2_FAULT_SPOOL_SENSOR | 0x10000u), "spool_sensor|0x10000");
   EXPECT_EQ(isa::client::fault_text(isa_v2_FAULT_SUSTAINED_OSCILLATION), "sustained_oscillation");
-  EXPECT_EQ(isa::client::to_text(isa_v2_RESULT_REJECTED_CONFLICT), "rejected_conflict");
 }
 
 TEST(ClientText, BoundedStringsAreCutAtTheirEnd) {
