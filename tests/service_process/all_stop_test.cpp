@@ -12,20 +12,37 @@ namespace {
 
 constexpr std::uint64_t kOwnerId = 0x0a11'0001, kOperatorId = 0x0a11'0002;
 
+// An owner that moves the actuator and an operator console without a claim.
+struct OwnerAndOperator {
+  explicit OwnerAndOperator(dds_domainid_t domain)
+      : owner(domain, kOwnerId, "all-stop-owner"),
+        operator_console(domain, kOperatorId, "operator-console") {}
+
+  // Both connected, the owner's actuator ACTIVE, and a move-to at `max_velocity_m_s` accepted.
+  bool start_move(double target_m, double max_velocity_m_s) {
+    if (!owner.connect(20s) || !operator_console.connect(20s) || !owner.claim_and_activate())
+      return false;
+    isa_v2_MotionCommand move{};
+    move.kind = isa_v2_MOTION_MOVE_TO;
+    move.target_position_m = target_m;
+    move.max_velocity_m_s = max_velocity_m_s;
+    const auto started = owner.motion(move, false);
+    EXPECT_TRUE(started && started->code == isa_v2_RESULT_ACCEPTED)
+        << (started ? started->reason : "no answer to the move");
+    return started && started->code == isa_v2_RESULT_ACCEPTED;
+  }
+
+  TestClient owner;
+  TestClient operator_console;
+};
+
 TEST_F(ServiceProcess, AllStopFromAnyClientBringsAnOwnedMotionToHold) {
   start_service();
-  TestClient owner(domain_, kOwnerId, "all-stop-owner");
-  TestClient operator_console(domain_, kOperatorId, "operator-console");
-  ASSERT_TRUE(owner.connect(20s));
-  ASSERT_TRUE(operator_console.connect(20s));
-  ASSERT_TRUE(owner.claim_and_activate());
-  isa_v2_MotionCommand move{};
-  move.kind = isa_v2_MOTION_MOVE_TO;
-  move.target_position_m = 0.090;
-  move.max_velocity_m_s = 0.05;  // ~0.8 s for 40 mm: still moving when the stop comes
-  const auto started = owner.motion(move, false);
-  ASSERT_TRUE(started);
-  ASSERT_EQ(started->code, isa_v2_RESULT_ACCEPTED) << started->reason;
+  OwnerAndOperator clients(domain_);
+  TestClient& owner = clients.owner;
+  TestClient& operator_console = clients.operator_console;
+  // ~0.8 s for 40 mm: still moving when the stop comes.
+  ASSERT_TRUE(clients.start_move(0.090, 0.05));
   const std::uint64_t move_request = owner.last_request_id();
   bool moving = false;
   for (int i = 0; i < 500 && !moving; ++i) {
@@ -94,18 +111,10 @@ TEST_F(ServiceProcess, AllStopForAllActuatorsAnswersForEachHostedActuator) {
 TEST_F(ServiceProcess, AllStopDuringAGentleStopBrakesAtTheQuickStopRate) {
   constexpr double kGentle_m_s2 = 2.0;
   start_service();
-  TestClient owner(domain_, kOwnerId, "all-stop-owner");
-  TestClient operator_console(domain_, kOperatorId, "operator-console");
-  ASSERT_TRUE(owner.connect(20s));
-  ASSERT_TRUE(operator_console.connect(20s));
-  ASSERT_TRUE(owner.claim_and_activate());
-  isa_v2_MotionCommand move{};
-  move.kind = isa_v2_MOTION_MOVE_TO;
-  move.target_position_m = 0.095;
-  move.max_velocity_m_s = 0.2;
-  const auto started = owner.motion(move, false);
-  ASSERT_TRUE(started);
-  ASSERT_EQ(started->code, isa_v2_RESULT_ACCEPTED) << started->reason;
+  OwnerAndOperator clients(domain_);
+  TestClient& owner = clients.owner;
+  TestClient& operator_console = clients.operator_console;
+  ASSERT_TRUE(clients.start_move(0.095, 0.2));
   bool fast = false;
   for (int i = 0; i < 1000 && !fast; ++i) {
     const auto t = owner.next_telemetry(100ms);

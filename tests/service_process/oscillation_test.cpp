@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstring>
 #include <numbers>
+#include <optional>
 
 #include "service_fixture.hpp"
 
@@ -13,8 +14,9 @@ namespace {
 
 constexpr std::uint64_t kClientId = 0xabcd'2101;
 // Stated: the check holds its condition 100 ms after a 50 ms window (136 ms in simulated
-// time, tests/supervision); plus the DDS side's poll and a loaded host.
-constexpr std::int64_t kDetectWithin_ns = 1'000'000'000;
+// time, tests/supervision). Judged in plant time (telemetry's plant_time_s: catch_up keeps it
+// exact), so a loaded host cannot stretch it.
+constexpr double kDetectWithin_s = 1.0;
 
 TEST_F(ServiceProcess, LambdaBeyondLambdaMaxNeedsTheOverrideAndItsChatterTripsTheFault) {
   start_service();
@@ -35,19 +37,26 @@ TEST_F(ServiceProcess, LambdaBeyondLambdaMaxNeedsTheOverrideAndItsChatterTripsTh
 
   tuning.allow_beyond_lambda_max = true;
   r = client.tune(tuning);
-  const std::int64_t staged_ns = monotonic_ns();
   ASSERT_TRUE(r);
   ASSERT_EQ(r->code, isa_v2_RESULT_ACCEPTED) << r->reason;
   // A 1 mm move excites the loop (holding still it chatters too, in every run seen but one
   // under a full parallel ctest, where it may have stayed quiet).
   const auto t = client.fresh_telemetry(2s);
   ASSERT_TRUE(t);
+  const double staged_plant_s = t->plant_time_s;
   isa_v2_MotionCommand move{};
   move.kind = isa_v2_MOTION_MOVE_TO;
   move.target_position_m = t->piston_position_m + 0.001;
   const auto moved = client.motion(move, false);
   ASSERT_TRUE(moved);
 
+  std::optional<isa_v2_Telemetry> faulted;
+  const auto give_up = Clock::now() + 5s;
+  while (!faulted && Clock::now() < give_up) {
+    const auto sample = client.next_telemetry(1s);
+    if (sample && sample->state == isa_v2_STATE_FAULT) faulted = sample;
+  }
+  ASSERT_TRUE(faulted) << "no FAULT in telemetry after staging lambda 2 pi 150";
   const auto fault =
       client.wait_status(5s, [](const isa_v2_Status& s) { return s.state == isa_v2_STATE_FAULT; });
   ASSERT_TRUE(fault) << "no FAULT after staging lambda 2 pi 150";
@@ -56,10 +65,10 @@ TEST_F(ServiceProcess, LambdaBeyondLambdaMaxNeedsTheOverrideAndItsChatterTripsTh
       << fault->transition_reason;
   EXPECT_NE(std::strstr(fault->tuning_warning, "beyond lambda_max_rad_s"), nullptr)
       << fault->tuning_warning;
-  const std::int64_t detected_ns = fault->transition_time_ns - staged_ns;
-  EXPECT_LT(detected_ns, kDetectWithin_ns);
-  std::printf("oscillation fault %.1f ms after the tuning result: %s\n", detected_ns * 1e-6,
-              fault->transition_reason);
+  const double detected_s = faulted->plant_time_s - staged_plant_s;
+  EXPECT_LT(detected_s, kDetectWithin_s);
+  std::printf("oscillation fault %.1f ms of plant time after the tuning result: %s\n",
+              detected_s * 1e3, fault->transition_reason);
 }
 
 }  // namespace

@@ -287,7 +287,10 @@ class Report {
     r_ << "## Beyond the paper: the valve delay and the gain inversion\n\n"
        << "The shipped valve delay is an assumed value (isa-plant.yaml), chosen so that "
           "the paper's piecewise inversion of b-hat (Eq. 36) reproduces the paper's lambda "
-          "limit; the reference parameters (isa-parameters.md) give "
+          "limit (this run, at "
+       << fixed(s_.at("settings").at("valve_delay_s").get<double>() * 1e3, 2)
+       << " ms: " << verdict("lambda_limit").at("result").get<std::string>()
+       << "); the reference parameters (isa-parameters.md) give "
        << fixed(s_.at("settings").at("reference_valve_delay_s").get<double>() * 1e3, 1)
        << " ms. SMC, Table 4 sensors, 77 kg; mass limits with the shipped estimator and "
           "paper-like (no mass estimate).\n\n"

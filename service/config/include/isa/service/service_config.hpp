@@ -6,9 +6,9 @@
 // finite and inside their range, names must be one of the listed words, unknown keys (typos)
 // and keys given twice are errors, and cross-field rules are checked (soft limits inside the
 // stroke, the plant's control period equal to rt.period_s, unique ids and names, only
-// backends that exist). Every problem is collected and reported together in one config::ConfigError,
-// each naming the key, the value and what is allowed.
-// Not real-time: configuration time only.
+// backends that exist). Every problem is collected and reported together in one
+// config::ConfigError, each naming the key, the value and what is allowed. Not real-time:
+// configuration time only.
 #pragma once
 
 #include <cstdint>

@@ -83,7 +83,7 @@ struct LoopStats {
   std::int64_t max_latency_ns = 0;
   std::int64_t max_execution_ns = 0;  // one callback call
   std::uint64_t stalls = 0;           // wake-ups at least stall_threshold_ns late
-  std::int64_t longest_stall_ns = 0;  // the latest of them
+  std::int64_t longest_stall_ns = 0;  // the longest of them
   LatencyHistogram latency{};         // wake-up latency of every wake-up
   LatencyHistogram execution{};       // execution time of every callback call
 };
