@@ -39,6 +39,30 @@ void SimulatedPlant::advance() {
   sample_sensors();
 }
 
+BackendResult SimulatedPlant::activate() {
+  origin_set_ = false;
+  return BackendResult::kOk;
+}
+
+ReadStatus SimulatedPlant::read(std::int64_t now_ns, BackendFrame& frame) {
+  const bool first = !origin_set_;
+  if (first) {
+    origin_ns_ = now_ns - std::llround(time_s() * 1e9);
+    origin_set_ = true;
+  }
+  const double elapsed_periods = static_cast<double>(now_ns - origin_ns_) * 1e-9 / period_s_;
+  const auto due = static_cast<std::uint64_t>(std::max(0.0, std::floor(elapsed_periods + 1e-6)));
+  while (period_ < due) advance();
+  const bool fresh = first || period_ != last_read_period_;
+  last_read_period_ = period_;
+  frame.sensors = frame_;
+  frame.receipt_ns = origin_ns_ + std::llround(time_s() * 1e9);
+  frame.device_sequence = static_cast<std::uint32_t>(period_);
+  frame.device_status = 0;
+  frame.frames_lost = 0;
+  return fresh ? ReadStatus::kFresh : ReadStatus::kStale;
+}
+
 void SimulatedPlant::set_state(const StateVector& state) {
   state_ = state;
   sample_sensors();

@@ -2,6 +2,12 @@
 // sub-steps inside each control period, the valve's transport delay, and the Table 4 sensor
 // model. Deterministic: same parameters, seed and commands give the same frames.
 //
+// As a backend: the first read() after activate() puts the plant's time 0 at that loop
+// time; each read() integrates the whole periods up to its time with the command last
+// written (a late wake-up is caught up here, so plant time stays exact) and returns the
+// frame sampled at the end of them: kFresh if at least one period ran (or it is the first
+// frame), else kStale. The simulated device never loses a frame nor faults.
+//
 // The true state and the disturbance inputs are for tests and tools only; a controller gets
 // the SensorFrame and nothing else.
 #pragma once
@@ -21,10 +27,22 @@ class SimulatedPlant final : public ActuatorBackend {
   // Starts at rest at `initial_position_m` (negative: mid-stroke). Throws on invalid parameters.
   explicit SimulatedPlant(const PlantParams& params, double initial_position_m = -1.0);
 
-  void apply_valve_command(double spool_demand_m) override;
-  void advance() override;
-  const SensorFrame& sensor_frame() const override { return frame_; }
+  // ActuatorBackend.
+  BackendResult configure() override { return BackendResult::kOk; }
+  BackendResult activate() override;
+  void deactivate() override { apply_valve_command(0.0); }
+  std::string_view error() const override { return {}; }
+  ReadStatus read(std::int64_t now_ns, BackendFrame& frame) override;
+  void write(double spool_demand_m, std::int64_t) override { apply_valve_command(spool_demand_m); }
   double control_period_s() const override { return period_s_; }
+
+  // --- the plant itself, one period at a time (plant tests, tools) ---
+  // Clamped to the spool range; non-finite: null.
+  void apply_valve_command(double spool_demand_m);
+  // Integrates one control period with the command applied.
+  void advance();
+  // The frame sampled at the end of the last period.
+  const SensorFrame& sensor_frame() const { return frame_; }
 
   // --- tests and tools only ---
   void set_external_force(double force_N) { inputs_.external_force_N = force_N; }
@@ -50,6 +68,10 @@ class SimulatedPlant final : public ActuatorBackend {
   StateVector state_;
   std::uint64_t period_ = 0;
   SensorFrame frame_;
+  // Backend clock: the loop time of plant time 0 (set by the first read after activate()).
+  std::int64_t origin_ns_ = 0;
+  bool origin_set_ = false;
+  std::uint64_t last_read_period_ = 0;
 };
 
 }  // namespace isa::plant
