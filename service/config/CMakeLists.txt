@@ -1,3 +1,4 @@
 # The isa-service configuration file: types, strict YAML loading; the sample isa-service.yaml.
-isa_add_library(service_config SOURCES src/service_config.cpp LINK isa::control isa::plant)
+isa_add_library(service_config SOURCES src/service_config.cpp src/closed_loop_params.cpp
+                LINK isa::loop isa::control isa::plant)
 install(FILES isa-service.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/isa-service)

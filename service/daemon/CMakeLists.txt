@@ -10,7 +10,7 @@ add_library(isa_daemon STATIC
   src/service.cpp
   src/telemetry_message.cpp src/tuning.cpp)
 target_include_directories(isa_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(isa_daemon PUBLIC isa::service_config isa::state_machine isa::control
+target_link_libraries(isa_daemon PUBLIC isa::loop isa::service_config isa::state_machine isa::control
                       isa::plant isa::rt isa::idl isa::supervision isa::motion spdlog::spdlog Threads::Threads)
 
 target_compile_definitions(isa_daemon PRIVATE

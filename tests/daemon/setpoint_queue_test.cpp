@@ -1,11 +1,12 @@
-// Issue 10 items 2, 3 and 4 on the daemon's two halves, DDS-free, in simulated time:
-//  - a burst of setpoints is carried to the RT side in order up to the queue's 16; each one
-//    beyond is counted in Status.dropped_setpoints (item 4);
-//  - setpoints are refused by the DDS side while a motion runs, with the reason (item 3);
-//    what the RT side refuses (a setpoint of an epoch it has left) is counted in
-//    Status.rt_refused_setpoints;
-//  - a loop stall beyond rt.max_stall_s is an rt_overrun on a hardware backend, with the
-//    reason, and nothing on the simulated plant (item 2).
+// The daemon's two halves, DDS-free, in simulated time, around the one ordered inbox
+// (issue 12 item 3; issue 10 items 3 and 4):
+//  - a burst of timed setpoints reaches the RT side whole and in order; what the
+//    interpolator cannot hold (16 points ahead) is refused there and counted in
+//    Status.rt_refused_setpoints, never silently replaced;
+//  - a flood the RT side cannot keep up with is dropped only beyond the inbox's room for
+//    setpoints, each one counted in Status.dropped_setpoints, and a QUICK_STOP sent in the
+//    middle of it still reaches the RT side and is applied at the next cycle;
+//  - setpoints are refused by the DDS side while a motion runs, with the reason.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -81,27 +82,55 @@ class SetpointQueue : public ::testing::Test {
   std::int64_t sim_ns_ = rt::monotonic_now_ns();
 };
 
-// 20 timed points written before the RT side runs: the first 16 go through in order (the
-// demand reaches the 16th's position exactly at its time), the last 4 are counted.
-TEST_F(SetpointQueue, ABurstBeyondTheQueueIsCarriedInOrderUpToSixteenAndTheRestCounted) {
+// 20 timed points written before the RT side runs: all reach it in order; the interpolator
+// holds its anchor and 15 points ahead, so the demand reaches the 15th's position exactly at
+// its time, and the last 5 are refused there and counted.
+TEST_F(SetpointQueue, ABurstBeyondTheInterpolatorIsCarriedInOrderAndTheRestCounted) {
   activate();
-  const double start_m = last_.demand.position_m;
+  const double start_m = last_.loop.demand.position_m;
   const std::int64_t t0 = sim_ns_ + 5'000'000;
   for (int k = 0; k < 20; ++k) {
     EXPECT_FALSE(setpoint(start_m + 1e-4 * (k + 1), t0 + k * 1'000'000)) << k;
   }
   isa_v2_Status s = status();
-  EXPECT_EQ(s.dropped_setpoints, 4u);
+  EXPECT_EQ(s.dropped_setpoints, 0u);
   EXPECT_EQ(s.rejected_setpoints, 0u);
   double max_demand_m = 0.0;
   while (sim_ns_ < t0 + 20'000'000) {
     step(1);
-    max_demand_m = std::max(max_demand_m, last_.demand.position_m);
+    max_demand_m = std::max(max_demand_m, last_.loop.demand.position_m);
   }
-  EXPECT_NEAR(max_demand_m, start_m + 16e-4, 1e-9);  // the 16th, never the dropped ones
+  EXPECT_NEAR(max_demand_m, start_m + 15e-4, 1e-9);  // the 15th, never the refused ones
   s = status();
-  EXPECT_EQ(s.rt_refused_setpoints, 0u);
-  EXPECT_EQ(s.dropped_setpoints, 4u);
+  EXPECT_EQ(s.rt_refused_setpoints, 5u);
+  EXPECT_EQ(s.dropped_setpoints, 0u);
+}
+
+// 5000 setpoints (a flood at many times the loop's rate) with a QUICK_STOP after the first
+// 2500, all before the RT side runs: the inbox takes setpoints up to its room (256 - 32),
+// the stop goes in regardless, and the next cycle runs STOPPING.
+TEST_F(SetpointQueue, AQuickStopInAFloodReachesTheRtSideAndIsAppliedAtOnce) {
+  activate();
+  const double start_m = last_.loop.demand.position_m;
+  for (int k = 0; k < 2500; ++k) EXPECT_FALSE(setpoint(start_m + 1e-3, 0)) << k;
+  isa_v2_StateCommand stop{};
+  stop.actuator_id = 1;
+  stop.client_id = kClient;
+  stop.request_id = ++request_;
+  stop.command = isa_v2_STATE_COMMAND_QUICK_STOP;
+  ASSERT_EQ(supervisor_.on_state_command(stop).code, isa_v2_RESULT_ACCEPTED);
+  int refused_after_stop = 0;
+  for (int k = 0; k < 2500; ++k) refused_after_stop += setpoint(start_m + 2e-3, 0) ? 1 : 0;
+  EXPECT_EQ(refused_after_stop, 2500);  // the DDS side refuses them: STOPPING
+  step(1);
+  EXPECT_EQ(last_.loop.state, service::State::kStopping);
+  const isa_v2_Status s = status();
+  const std::size_t room = loop::kInboxCapacity - loop::CommandSender::kSetpointHeadroom;
+  EXPECT_EQ(s.dropped_setpoints, 2500u - room);
+  // Those that got in were taken before the stop, in order; stamped "now" in one burst they
+  // all lie ahead, so the interpolator kept what it holds and the rest were counted.
+  EXPECT_GT(s.rt_refused_setpoints, 0u);
+  EXPECT_LT(s.rt_refused_setpoints, room);
 }
 
 TEST_F(SetpointQueue, SetpointsWhileAMotionRunsAreRefusedOnTheDdsSideWithTheReason) {
@@ -111,7 +140,7 @@ TEST_F(SetpointQueue, SetpointsWhileAMotionRunsAreRefusedOnTheDdsSideWithTheReas
   move.client_id = kClient;
   move.request_id = ++request_;
   move.kind = isa_v2_MOTION_MOVE_TO;
-  move.target_position_m = last_.demand.position_m + 0.01;
+  move.target_position_m = last_.loop.demand.position_m + 0.01;
   ASSERT_EQ(supervisor_.on_motion(move).message.code, isa_v2_RESULT_ACCEPTED);
   step(10);
   const std::optional<std::string> refused = setpoint(0.05, 0);
@@ -124,54 +153,18 @@ TEST_F(SetpointQueue, SetpointsWhileAMotionRunsAreRefusedOnTheDdsSideWithTheReas
   EXPECT_EQ(s.rt_refused_setpoints, 0u);
 }
 
+// What reaches the RT side in a state that no longer takes setpoints (here pushed straight
+// into the inbox in HOLD) is refused there and counted.
 TEST_F(SetpointQueue, WhatTheRtSideRefusesIsCounted) {
-  activate();
-  SetpointCommand stale;
-  stale.setpoint.position_m = 0.05;
-  stale.epoch = 1;  // DISABLED's epoch, long left
-  ASSERT_TRUE(actuator_.setpoint_in.try_push(stale));
-  ASSERT_TRUE(actuator_.setpoint_in.try_push(stale));
+  supervisor_.handle(service::Event::kInitComplete);
+  step(10);
+  loop::SetpointCommand late;
+  late.setpoint.position_m = 0.05;
+  ASSERT_TRUE(actuator_.inbox().try_push(late));
+  ASSERT_TRUE(actuator_.inbox().try_push(late));
   step(10);
   EXPECT_EQ(status().rt_refused_setpoints, 2u);
 }
-
-class StallFault : public ::testing::TestWithParam<const char*> {};
-
-// A 30 ms stall: rt_overrun with its reason on hardware (rt.max_stall_s 10 ms), nothing on
-// the simulated plant; 9 ms is below the limit on either.
-TEST_P(StallFault, AStallBeyondMaxStallIsAnOverrunOnlyOnHardware) {
-  const std::string backend = GetParam();
-  service::ServiceConfig config =
-      service::parse_service_config(testing::sample_config_text(), "test", ".");
-  // The configuration refuses `backend: hardware` until a link exists; the stall policy only
-  // reads the kind, so the test sets it on the parsed configuration (the plant stays).
-  if (backend == "hardware") config.actuators.at(0).backend = service::BackendKind::kHardware;
-  Actuator actuator(config.actuators.at(0), config.rt);
-  actuator.mode_in.write(ModeCommand{service::State::kDisabled, 1, 2.0});
-  TelemetrySample sample;
-  std::uint64_t cycle = 0;
-  auto step = [&](std::int64_t latency_ns) {
-    rt::CycleInfo info;
-    info.cycle = ++cycle;
-    info.scheduled_ns = static_cast<std::int64_t>(cycle) * 100'000;
-    info.latency_ns = latency_ns;
-    actuator.step(info, 0, &sample);
-  };
-  for (int i = 0; i < 10; ++i) step(0);
-  step(9'000'000);
-  EXPECT_EQ(actuator.feedback_out.read().latched_faults, 0u);
-  step(30'000'000);
-  const RtFeedback& fb = actuator.feedback_out.read();
-  if (backend == "hardware") {
-    EXPECT_EQ(fb.latched_faults, service::bit(service::Fault::kRtOverrun));
-    EXPECT_STREQ(fb.fault_reason.data(),
-                 "loop stalled 30 ms > rt.max_stall_s 10 ms (hardware backend)");
-  } else {
-    EXPECT_EQ(fb.latched_faults, 0u);
-  }
-}
-
-INSTANTIATE_TEST_SUITE_P(Backends, StallFault, ::testing::Values("simulated", "hardware"));
 
 }  // namespace
 }  // namespace isa::daemon

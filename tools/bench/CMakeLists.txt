@@ -4,7 +4,8 @@
 find_package(benchmark REQUIRED)
 add_executable(isa-bench main.cpp plant_bench.cpp control_bench.cpp linear_bench.cpp
   actuator_bench.cpp)
-target_link_libraries(isa-bench PRIVATE isa_cvode_reference isa::plant isa::control isa_daemon
+target_link_libraries(isa-bench PRIVATE isa_cvode_reference isa::plant isa::control isa::loop
+                      isa::service_config
                       benchmark::benchmark)
 target_compile_definitions(isa-bench PRIVATE ISA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 install(TARGETS isa-bench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,6 +1,7 @@
 // isa-bench: one whole RT cycle of a hosted actuator, as isa-service runs it 10 000 times a
-// second: sensor frame, estimator, demand pipeline, controller selector (SMC), fault monitor,
-// valve and one period of the simulated plant, with the telemetry sample every 10th cycle.
+// second: the closed loop (isa/loop/closed_loop.hpp: commands, sensor frame, estimator,
+// demand pipeline, controller selector (SMC), fault monitor, valve) and one period of the
+// simulated plant, built from the sample service configuration as the daemon builds it.
 // The actuator follows a 2 mm, 5 Hz sine (a SINE motion command) from the sample service
 // configuration. Compare with BM_PlantPeriod in the same run: the difference is what the
 // control side costs.
@@ -14,18 +15,19 @@
 #include <regex>
 #include <sstream>
 
-#include "actuator.hpp"
 #include "bench_support.hpp"
+#include "isa/loop/closed_loop.hpp"
+#include "isa/plant/simulated_plant.hpp"
+#include "isa/service/closed_loop_params.hpp"
 #include "isa/service/service_config.hpp"
 
 namespace {
 
 using isa::bench::configure;
-using isa::daemon::Actuator;
-
 struct Running {
   isa::service::ServiceConfig config;
-  std::unique_ptr<Actuator> actuator;
+  std::unique_ptr<isa::plant::SimulatedPlant> plant;
+  std::unique_ptr<isa::loop::ClosedLoop> loop;
   std::uint64_t cycle = 0;
   std::uint64_t epoch = 0;
 
@@ -37,7 +39,11 @@ struct Running {
         std::regex_replace(text.str(), std::regex("plant_parameters: default"),
                            "plant_parameters: " ISA_SOURCE_DIR "/plant/config/isa-plant.yaml");
     config = isa::service::parse_service_config(yaml, "isa-service.yaml", ".");
-    actuator = std::make_unique<Actuator>(config.actuators.at(0), config.rt);
+    const isa::service::ActuatorConfig& actuator = config.actuators.at(0);
+    plant = std::make_unique<isa::plant::SimulatedPlant>(actuator.plant);
+    plant->activate();
+    loop = std::make_unique<isa::loop::ClosedLoop>(
+        *plant, isa::service::closed_loop_params(actuator, config.rt));
     enter(isa::service::State::kDisabled);
     enter(isa::service::State::kHold);
     enter(isa::service::State::kActive);
@@ -46,12 +52,12 @@ struct Running {
     sine.centre_position_m = 0.05;
     sine.amplitude_m = 0.002;
     sine.frequency_Hz = 5.0;
-    actuator->motion_in.try_push(isa::daemon::MotionRequest{sine, 1, epoch});
+    loop->inbox().try_push(isa::loop::MotionCommand{sine, 1});
     for (int i = 0; i < 5000; ++i) step();  // through the fade-in
   }
 
   void enter(isa::service::State state) {
-    actuator->mode_in.write(isa::daemon::ModeCommand{state, ++epoch, 2.0});
+    loop->inbox().try_push(isa::loop::ModeCommand{state, ++epoch, 2.0});
     for (int i = 0; i < 100; ++i) step();
   }
 
@@ -59,9 +65,7 @@ struct Running {
     isa::rt::CycleInfo info;
     info.cycle = ++cycle;
     info.scheduled_ns = static_cast<std::int64_t>(cycle) * 100'000;
-    isa::daemon::TelemetrySample sample;
-    actuator->step(info, 0, cycle % 10 == 0 ? &sample : nullptr);
-    benchmark::DoNotOptimize(sample);
+    benchmark::DoNotOptimize(loop->step(info));
   }
 };
 

@@ -43,6 +43,7 @@ motion::MotionBounds motion_bounds(const service::ActuatorConfig& config) {
 
 ActuatorSupervisor::ActuatorSupervisor(Actuator& actuator)
     : actuator_(actuator),
+      sender_(actuator.inbox()),
       tuning_(initial_tuning(actuator)),
       motion_bounds_(motion_bounds(actuator.config())) {}
 
@@ -58,7 +59,7 @@ void ActuatorSupervisor::apply(const service::Transition& t, const std::string& 
   const double decel = t.event == service::Event::kQuickStop ? s.quick_stop_deceleration_m_s2
                                                              : s.stop_deceleration_m_s2;
   stop_deceleration_m_s2_ = decel;
-  actuator_.mode_in.write(ModeCommand{t.to, epoch_, decel});
+  sender_.send(loop::ModeCommand{t.to, epoch_, decel});
   spdlog::info("actuator {} ({}): {} -> {} ({}{}{})", id(), actuator_.config().name,
                service::to_string(t.from), service::to_string(t.to), service::to_string(t.reason),
                transition_detail_.empty() ? "" : ": ", transition_detail_);
@@ -82,7 +83,7 @@ isa_v2_AllStopResult ActuatorSupervisor::on_all_stop(const isa_v2_AllStop& stop)
     if (stop_deceleration_m_s2_ < quick) {
       ++epoch_;
       stop_deceleration_m_s2_ = quick;
-      actuator_.mode_in.write(ModeCommand{service::State::kStopping, epoch_, quick});
+      sender_.send(loop::ModeCommand{service::State::kStopping, epoch_, quick});
     }
     stop_detail_ = transition_detail_ = sender;
     status_changed_ = true;
@@ -117,6 +118,17 @@ void ActuatorSupervisor::set_conflict(const std::optional<std::string>& other) {
 
 void ActuatorSupervisor::handle(service::Event event) {
   apply(machine_.handle(event));
+}
+
+void ActuatorSupervisor::backend_started(const std::string& error) {
+  if (error.empty()) {
+    apply(machine_.handle(service::Event::kInitComplete));
+    return;
+  }
+  fault_detail_ = "backend did not start: " + error;
+  spdlog::error("actuator {}: {}", id(), fault_detail_);
+  apply(machine_.handle(service::Event::kFaultDetected, service::bit(service::Fault::kBackendLink)),
+        fault_detail_);
 }
 
 isa_v2_StateCommandResult ActuatorSupervisor::on_state_command(const isa_v2_StateCommand& command) {
@@ -158,7 +170,7 @@ isa_v2_TuningResult ActuatorSupervisor::on_tuning(const isa_v2_TuningRequest& re
     verdict = std::move(decision.verdict);
     if (verdict.accepted()) {
       tuning_ = decision.tuning;
-      actuator_.tuning_in.write(tuning_);
+      sender_.send(loop::TuningCommand{tuning_});
       status_changed_ = true;
     }
   }
@@ -250,10 +262,8 @@ std::optional<std::string> ActuatorSupervisor::check_setpoint(const isa_v2_Setpo
   }
   const motion::TimedSetpoint timed{sp.time_ns,      sp.position_m,        sp.has_feed_forward,
                                     sp.velocity_m_s, sp.acceleration_m_s2, sp.use_generator};
-  if (!actuator_.setpoint_in.try_push(SetpointCommand{timed, now, epoch_})) {
-    ++dropped_setpoints_;  // the RT side has not taken the last 16 yet: counted, in Status
-    return std::nullopt;
-  }
+  // No room in the inbox (the RT side is far behind): dropped and counted, in Status.
+  if (!sender_.send_setpoint(loop::SetpointCommand{timed, now})) return std::nullopt;
   last_setpoint_ns_ = now;
   watchdog_armed_ = true;
   return std::nullopt;
@@ -306,11 +316,7 @@ MotionReply ActuatorSupervisor::on_motion(const isa_v2_MotionCommand& c) {
     return reply;
   }
   const std::uint64_t tag = ++motion_tag_;
-  if (!actuator_.motion_in.try_push(MotionRequest{spec, tag, epoch_})) {
-    r.code = isa_v2_RESULT_REJECTED_BUSY;
-    copy_text(r.reason, "the RT side has 16 motion commands queued: retry");
-    return reply;
-  }
+  sender_.send(loop::MotionCommand{spec, tag});
   pending_motions_.push_back({tag, c.client_id, c.request_id});
   watchdog_armed_ = false;  // the service generates the demand now, not a stream
   r.code = isa_v2_RESULT_ACCEPTED;
@@ -352,6 +358,7 @@ std::vector<MotionReply> ActuatorSupervisor::take_motion_results() {
 }
 
 void ActuatorSupervisor::poll() {
+  sender_.flush();
   collect_motion_updates();
   const RtFeedback& fb = actuator_.feedback_out.read();
   rt_refused_setpoints_ = fb.rt_refused_setpoints;
@@ -408,7 +415,7 @@ void ActuatorSupervisor::fill_status(isa_v2_Status& st) const {
   st.last_rejected_setpoint_client_id = last_rejected_setpoint_client_;
   copy_text(st.last_setpoint_rejection, last_setpoint_rejection_);
   st.rt_refused_setpoints = rt_refused_setpoints_;
-  st.dropped_setpoints = dropped_setpoints_;
+  st.dropped_setpoints = sender_.dropped_setpoints();
   st.owner_client_id = gate_.owner();
   copy_text(st.owner_name, gate_.owner_name());
   st.controller_kind = static_cast<isa_v2_ControllerKind>(tuning_.controller);

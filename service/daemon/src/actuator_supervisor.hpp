@@ -15,6 +15,7 @@
 #include "actuator.hpp"
 #include "command_gate.hpp"
 #include "isa/idl/types.hpp"
+#include "isa/loop/command_sender.hpp"
 #include "isa/service/state_machine.hpp"
 #include "tuning.hpp"
 
@@ -58,8 +59,11 @@ class ActuatorSupervisor {
   // ---- internal events, called on every pass of the service's command loop ----
   // The setpoint watchdog, STOPPING's completion, faults reported by the RT side.
   void poll();
-  // The transition that start-up and shut-down need (init complete, disable).
+  // The transition that shut-down needs (disable).
   void handle(service::Event event);
+  // The backend's lifecycle at start-up (Actuator::start_backend()): "" is init complete (to
+  // DISABLED), an error a backend-link fault naming it (to FAULT).
+  void backend_started(const std::string& error);
   // Another service publishes this actuator id (nullopt: none, or no longer). On a change:
   // logged, the command gate suspended or resumed, Status.conflict set, and a running
   // motion decelerated to HOLD.
@@ -83,6 +87,7 @@ class ActuatorSupervisor {
   std::optional<std::string> check_setpoint(const isa_v2_Setpoint& setpoint);
 
   Actuator& actuator_;
+  loop::CommandSender sender_;  // into the actuator's RT inbox, in order
   service::StateMachine machine_;
   CommandGate gate_;
   ActiveTuning tuning_;
@@ -101,7 +106,6 @@ class ActuatorSupervisor {
   std::uint64_t last_rejected_setpoint_client_ = 0;
   std::string last_setpoint_rejection_;
   std::uint64_t rt_refused_setpoints_ = 0;  // the RT side's count, from its feedback
-  std::uint64_t dropped_setpoints_ = 0;     // the RT side's setpoint queue was full
   // Motions handed to the RT side and not yet ended: tag -> who asked.
   struct PendingMotion {
     std::uint64_t tag, client_id, request_id;

@@ -679,9 +679,12 @@ struct Service::Impl {
     spdlog::info("DDS participant on domain {}: isa/v2 topics{}", config.dds.domain_id,
                  config.dds.publish_v1 ? " and isa/v1 beside them" : " only");
 
+    std::vector<std::string> backend_errors;
+    for (auto& a : actuators) backend_errors.push_back(a->start_backend());
     std::thread publisher([this] { telemetry_thread(); });
     start_loop();
-    for (ActuatorSupervisor& s : supervisors) s.handle(service::Event::kInitComplete);
+    for (std::size_t i = 0; i < supervisors.size(); ++i)
+      supervisors[i].backend_started(backend_errors[i]);
     for (ActuatorSupervisor& s : supervisors) publish_ownership(s.ownership_status());
     publish_changed_status();
     spdlog::info("isa-service running: {} actuator(s), {} Hz", actuators.size(),
@@ -717,7 +720,7 @@ struct Service::Impl {
 
     stop_motion();
     loop->stop();
-    for (auto& a : actuators) a->apply_valve_null();
+    for (auto& a : actuators) a->stop_backend();
     const rt::LoopStats stats = loop->stats();
     spdlog::info(
         "RT loop stopped: {} calls, {} late wake-ups, max latency {} us, {} telemetry drops",

@@ -2,11 +2,12 @@
 
 namespace isa::daemon {
 
-isa_v2_Telemetry to_message(const TelemetrySample& s, std::uint32_t actuator_id) {
+isa_v2_Telemetry to_message(const TelemetrySample& sample, std::uint32_t actuator_id) {
+  const loop::LoopSample& s = sample.loop;
   isa_v2_Telemetry t{};
   t.actuator_id = actuator_id;
-  t.sequence_number = s.sequence_number;
-  t.sample_time_ns = s.sample_time_ns;
+  t.sequence_number = sample.sequence_number;
+  t.sample_time_ns = s.time_ns;
   t.plant_time_s = s.frame.time_s;
   t.piston_position_m = s.frame.piston_position_m;
   t.position_sample_count = s.frame.position_sample_count;

@@ -18,19 +18,12 @@
 #include "isa/control/nominal_model.hpp"
 #include "isa/control/smc_tuning.hpp"
 #include "isa/idl/types.hpp"
+#include "isa/loop/active_tuning.hpp"
 #include "isa/service/state_machine.hpp"
 
 namespace isa::daemon {
 
-// The tuning in force (also what Status publishes). Trivially copyable: it travels to the
-// RT thread through a LatestValue mailbox.
-struct ActiveTuning {
-  control::ControllerKind controller = control::ControllerKind::kSlidingMode;
-  control::DemandSource demand_source = control::DemandSource::kConstrainedTrajectory;
-  control::SmcTuning smc;
-  control::LinearTuning linear;
-  control::LinearDesign linear_design;
-};
+using loop::ActiveTuning;
 
 struct TuningDecision {
   Verdict verdict;

@@ -56,8 +56,7 @@ bool DemandPipeline::push_setpoint(const TimedSetpoint& setpoint, std::int64_t n
     if (via_shaper_) shaper_.reset(output_.demand);
     following_setpoints_ = true;
   }
-  interpolator_.push(setpoint, now_ns);
-  return true;
+  return interpolator_.push(setpoint, now_ns);
 }
 
 bool DemandPipeline::start_motion(const MotionSpec& spec, std::uint64_t tag) {

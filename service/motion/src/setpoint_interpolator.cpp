@@ -26,7 +26,8 @@ void SetpointInterpolator::restart(std::int64_t now_ns, const control::Demand& s
 
 void SetpointInterpolator::anchor(std::int64_t now_ns, const control::Demand& state) {
   drop_passed(now_ns);
-  points_[0] = Point{now_ns, state.position_m, true, state.velocity_m_s, state.acceleration_m_s2};
+  points_[0] = Point{
+      now_ns, state.position_m, true, state.velocity_m_s, state.acceleration_m_s2, state.jerk_m_s3};
 }
 
 control::Demand SetpointInterpolator::evaluate(std::int64_t now_ns) const {
@@ -43,6 +44,7 @@ control::Demand SetpointInterpolator::evaluate(std::int64_t now_ns) const {
     const Point& from = a.has_feed_forward ? a : b;
     d.velocity_m_s = lerp(from.velocity_m_s, b.velocity_m_s, f);
     d.acceleration_m_s2 = lerp(from.acceleration_m_s2, b.acceleration_m_s2, f);
+    d.jerk_m_s3 = lerp(from.jerk_m_s3, b.jerk_m_s3, f);
   }
   return d;
 }
@@ -56,14 +58,7 @@ void SetpointInterpolator::drop_passed(std::int64_t now_ns) {
   count_ -= first;
 }
 
-void SetpointInterpolator::append(const Point& point) {
-  // A stream stamped far ahead: the newest stored point gives way (the segment in progress,
-  // at the front, stays as it is).
-  if (count_ == kCapacity) --count_;
-  points_[count_++] = point;
-}
-
-void SetpointInterpolator::push(const TimedSetpoint& setpoint, std::int64_t now_ns) {
+bool SetpointInterpolator::push(const TimedSetpoint& setpoint, std::int64_t now_ns) {
   if (arrivals_ > 0) {
     const std::int64_t spacing =
         std::clamp(now_ns - last_arrival_ns_, params_.min_interval_ns, params_.max_interval_ns);
@@ -75,13 +70,16 @@ void SetpointInterpolator::push(const TimedSetpoint& setpoint, std::int64_t now_
   use_generator_ = setpoint.use_generator;
 
   const Point point{setpoint.time_ns != 0 ? setpoint.time_ns : now_ns + interval_ns_,
-                    setpoint.position_m, setpoint.has_feed_forward, setpoint.velocity_m_s,
-                    setpoint.acceleration_m_s2};
+                    setpoint.position_m,
+                    setpoint.has_feed_forward,
+                    setpoint.velocity_m_s,
+                    setpoint.acceleration_m_s2,
+                    setpoint.jerk_m_s3};
   if (point.time_ns <= now_ns) {  // its time has passed: it applies at once
     points_[0] = point;
     points_[0].time_ns = now_ns;
     count_ = 1;
-    return;
+    return true;
   }
   const control::Demand current = evaluate(now_ns);
   drop_passed(now_ns);
@@ -90,11 +88,17 @@ void SetpointInterpolator::push(const TimedSetpoint& setpoint, std::int64_t now_
   // If the segment in progress changed, or the demand is holding past the last point,
   // restart it from the demand now, so the demand does not jump.
   if (count_ == 1 && points_[0].time_ns < now_ns) {
-    points_[0] = Point{now_ns, current.position_m, point.has_feed_forward, current.velocity_m_s,
-                       current.acceleration_m_s2};
+    points_[0] = Point{now_ns,
+                       current.position_m,
+                       point.has_feed_forward,
+                       current.velocity_m_s,
+                       current.acceleration_m_s2,
+                       current.jerk_m_s3};
     count_ = 1;
   }
-  append(point);
+  if (count_ == kCapacity) return false;
+  points_[count_++] = point;
+  return true;
 }
 
 SetpointInterpolator::Sample SetpointInterpolator::sample(std::int64_t now_ns) {

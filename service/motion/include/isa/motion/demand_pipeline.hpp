@@ -70,8 +70,8 @@ class DemandPipeline {
   void enter(PipelineMode mode, double measured_position_m, double stop_deceleration_m_s2);
   // The shaper's source for setpoints with use_generator (bumpless).
   void select(control::DemandSource source) { shaper_.select(source); }
-  // A validated setpoint, arrived at `now_ns`. False (ignored) outside ACTIVE or while a
-  // motion runs.
+  // A validated setpoint, arrived at `now_ns`. False (ignored) outside ACTIVE, while a
+  // motion runs, or when the interpolator's 16 points are all still ahead.
   bool push_setpoint(const TimedSetpoint& setpoint, std::int64_t now_ns);
   // A validated motion, tagged for its events. False (not taken) outside ACTIVE.
   bool start_motion(const MotionSpec& spec, std::uint64_t tag);

@@ -12,8 +12,14 @@
 //    stream is never extrapolated. `stale` is raised when the newest setpoint arrived more
 //    than stale_intervals intervals ago.
 // Velocity: the feed-forward, interpolated, for a segment whose end carries one; else the
-// segment's slope (the exact derivative of the interpolated position). Acceleration: the
-// feed-forward, interpolated, or zero. Jerk: zero.
+// segment's slope (the exact derivative of the interpolated position). Acceleration and
+// jerk: the feed-forward, interpolated, or zero. (The wire's Setpoint has no jerk: the
+// service passes 0; a stream computed in-process, such as isa-sim's stimuli, carries it.)
+// At a point's own time the demand is that point exactly, feed-forward included, provided a
+// later point is already there: a stream stamped at least one interval ahead is followed
+// without interpolation error.
+// Capacity: 16 points. A point that finds them all ahead of now is refused (push() returns
+// false, the caller counts it); the points already accepted are never replaced.
 // Continuity: restart() and anchor() start the polyline at a given demand now (a hand-over;
 // a switch between raw and shaped following); a new point
 // never changes the demand already in progress (points after it are replaced, and a point
@@ -36,6 +42,7 @@ struct TimedSetpoint {
   double velocity_m_s = 0.0;  // feed-forward, used when has_feed_forward
   double acceleration_m_s2 = 0.0;
   bool use_generator = false;  // through the configured demand shaper (else raw)
+  double jerk_m_s3 = 0.0;      // feed-forward, used when has_feed_forward
 };
 
 class SetpointInterpolator {
@@ -60,8 +67,9 @@ class SetpointInterpolator {
   void restart(std::int64_t now_ns, const control::Demand& state);
   // Continue from `state` now towards the points still ahead.
   void anchor(std::int64_t now_ns, const control::Demand& state);
-  // A new setpoint arrived at `now_ns` (non-finite values must be rejected before).
-  void push(const TimedSetpoint& setpoint, std::int64_t now_ns);
+  // A new setpoint arrived at `now_ns` (non-finite values must be rejected before). False:
+  // refused, the 16 points are all still ahead.
+  bool push(const TimedSetpoint& setpoint, std::int64_t now_ns);
   // The demand at `now_ns` (non-decreasing over calls).
   Sample sample(std::int64_t now_ns);
 
@@ -74,12 +82,12 @@ class SetpointInterpolator {
     bool has_feed_forward;
     double velocity_m_s;
     double acceleration_m_s2;
+    double jerk_m_s3;
   };
   static constexpr std::size_t kCapacity = 16;
 
   control::Demand evaluate(std::int64_t now_ns) const;
   void drop_passed(std::int64_t now_ns);
-  void append(const Point& point);
 
   Params params_;
   std::array<Point, kCapacity> points_{};  // times strictly increasing
