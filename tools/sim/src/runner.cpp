@@ -9,13 +9,9 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "isa/control/linear_controller.hpp"
-#include "isa/control/linear_demand_filter.hpp"
-#include "isa/control/nominal_model.hpp"
-#include "isa/control/sliding_mode_controller.hpp"
-#include "isa/control/state_estimator.hpp"
-#include "isa/control/trajectory_generator.hpp"
+#include "isa/loop/closed_loop.hpp"
 #include "isa/plant/simulated_plant.hpp"
+#include "stimulus.hpp"
 
 namespace isa::sim {
 namespace {
@@ -62,33 +58,6 @@ constexpr Column kColumns[] = {
     {"linear_acceleration_m", &TraceRow::linear_acceleration_m},
 };
 
-// One stepped-sine segment: frequency, start, and the measurement window.
-struct Segment {
-  double frequency_hz, start_s, measure_from_s, end_s;
-};
-
-std::vector<Segment> sweep_segments(const DemandSpec& d) {
-  std::vector<Segment> segments;
-  double t = d.start_time_s;
-  for (double f : d.sweep_frequencies_hz()) {
-    const int settle =
-        std::max(d.settle_cycles, static_cast<int>(std::ceil(d.settle_min_s * f - 1e-9)));
-    const int measure =
-        std::max(d.measure_cycles, static_cast<int>(std::ceil(d.measure_min_s * f - 1e-9)));
-    segments.push_back({f, t, t + settle / f, t + (settle + measure) / f});
-    t = segments.back().end_s;
-  }
-  return segments;
-}
-
-Demand sine(double t, double start_m, double amplitude_m, double f) {
-  if (t <= 0.0) return {start_m, 0.0, 0.0, 0.0};
-  const double w = 2.0 * std::numbers::pi * f;
-  const double s = std::sin(w * t), c = std::cos(w * t);
-  return {start_m + amplitude_m * s, amplitude_m * w * c, -amplitude_m * w * w * s,
-          -amplitude_m * w * w * w * c};
-}
-
 // Estimator configuration for the sensor choice: with ideal sensors the encoder value is
 // exact and new every period, so the filter is designed for that (1 nm "resolution").
 control::StateEstimator::Params estimator_params(const Scenario& s, double period_s) {
@@ -99,6 +68,31 @@ control::StateEstimator::Params estimator_params(const Scenario& s, double perio
     p.position_resolution_m = 1e-9;
     p.position_noise_std_m = 0.0;
   }
+  return p;
+}
+
+// The service's closed loop as the study runs it: the scenario's nominal model, estimator,
+// controller and demand shaping; soft limits at the stroke ends; faults detected but not
+// acted on (the study measures the controller, unstable ones included).
+loop::ClosedLoopParams closed_loop_params(const Scenario& s, const plant::PlantParams& plant_p,
+                                          const plant::PlantParams& nominal_p,
+                                          const Stimulus& stimulus) {
+  loop::ClosedLoopParams p;
+  p.period_s = plant_p.integration.control_period_s;
+  p.nominal = nominal_p;
+  p.device = plant_p;
+  p.estimator = estimator_params(s, p.period_s);
+  p.pipeline.shaper.linear_filter.pole_frequency_hz = s.demand.pole_hz;
+  p.pipeline.shaper.trajectory = s.demand.trajectory;
+  p.pipeline.motion.trajectory = s.demand.trajectory;
+  p.pipeline.motion.soft_limits = {0.0, plant_p.geometry.stroke_m};
+  p.tuning.controller = s.controller == ControllerChoice::kSlidingMode
+                            ? control::ControllerKind::kSlidingMode
+                            : control::ControllerKind::kLinear;
+  p.tuning.demand_source = stimulus.source();
+  p.tuning.smc = s.smc;
+  p.tuning.linear = s.linear;
+  p.act_on_faults = false;
   return p;
 }
 
@@ -132,28 +126,17 @@ RunResult run_scenario(const Scenario& scenario, bool keep_trace) {
   const plant::PlantParams plant_p = plant_params(scenario);
   const plant::PlantParams nominal_p = nominal_params(scenario);
   plant::SimulatedPlant plant(plant_p, scenario.start_position_m);
-  const control::NominalModel model(nominal_p);
+  plant.activate();
+  const Stimulus stimulus(scenario);
+  loop::ClosedLoop loop(plant, closed_loop_params(scenario, plant_p, nominal_p, stimulus));
   const double dt = plant.control_period_s();
-  control::StateEstimator estimator(model, estimator_params(scenario, dt));
-  std::unique_ptr<control::SlidingModeController> smc;
-  std::unique_ptr<control::LinearController> linear;
-  if (scenario.controller == ControllerChoice::kSlidingMode) {
-    smc = std::make_unique<control::SlidingModeController>(model, scenario.smc);
-  } else {
-    linear = std::make_unique<control::LinearController>(model, scenario.linear);
-  }
+  const auto period_ns = std::llround(dt * 1e9);
   const DemandSpec& d = scenario.demand;
-  control::LinearDemandFilter filter(control::LinearDemandFilter::Params{d.pole_hz});
-  filter.reset(scenario.start_position_m);
-  control::ConstrainedTrajectoryGenerator trajectory(model, d.trajectory);
-  trajectory.reset(scenario.start_position_m);
-  const std::vector<Segment> segments =
-      d.kind == DemandKind::kSteppedSine ? sweep_segments(d) : std::vector<Segment>{};
+  const std::vector<Stimulus::Segment>& segments = stimulus.segments();
 
   const double duration = scenario.total_duration_s();
   const auto periods = static_cast<long>(std::lround(duration / dt));
   const double y0 = scenario.start_position_m;
-  const double target = y0 + d.amplitude_m;
   RunResult result;
   RunSummary& sum = result.summary;
   sum.controller = scenario.controller;
@@ -167,71 +150,46 @@ RunResult run_scenario(const Scenario& scenario, bool keep_trace) {
   long saturated = 0;
   double error_sq = 0.0;
   long error_count = 0;
-  std::size_t segment = 0;
   bool diverged = false;
+  // The loop closes at the start position (HOLD, then ACTIVE) and follows the stimulus, each
+  // setpoint sent one period ahead (stimulus.hpp).
+  loop.inbox().try_push(loop::ModeCommand{service::State::kHold, 1, 0.0});
+  loop.inbox().try_push(loop::ModeCommand{service::State::kActive, 2, 0.0});
+  loop.inbox().try_push(loop::SetpointCommand{stimulus.setpoint(0), 0});
   for (long i = 0; i < periods; ++i) {
     const double t = static_cast<double>(i) * dt;
-    const plant::SensorFrame& frame = plant.sensor_frame();
-    const control::StateEstimate estimate = estimator.step(frame, dt);
-    // Demand for this period.
-    Demand demand;
-    double raw = y0;
-    switch (d.kind) {
-      case DemandKind::kStep:
-      case DemandKind::kRamp: {
-        const double since = t - d.start_time_s;
-        if (d.kind == DemandKind::kStep) {
-          raw = since >= 0.0 ? target : y0;
-        } else {
-          const double travel =
-              std::min(d.ramp_velocity_m_s * std::max(since, 0.0), std::abs(d.amplitude_m));
-          raw = y0 + std::copysign(travel, d.amplitude_m);
-        }
-        if (d.shaping == Shaping::kRaw) {
-          const bool ramping = d.kind == DemandKind::kRamp && since >= 0.0 &&
-                               std::abs(raw - y0) < std::abs(d.amplitude_m);
-          demand = {raw, ramping ? std::copysign(d.ramp_velocity_m_s, d.amplitude_m) : 0.0, 0.0,
-                    0.0};
-        } else if (d.shaping == Shaping::kFourPole) {
-          demand = filter.step(raw, dt);
-        } else {
-          demand =
-              trajectory.step(raw, frame.supply_pressure_Pa, frame.return_pressure_Pa, dt).demand;
-        }
-        break;
-      }
-      case DemandKind::kSine:
-        demand = sine(t - d.start_time_s, y0, d.amplitude_m, d.frequency_hz);
-        raw = demand.position_m;
-        break;
-      case DemandKind::kSteppedSine:
-        while (segment + 1 < segments.size() && t >= segments[segment].end_s) ++segment;
-        demand =
-            sine(t - segments[segment].start_s, y0, d.amplitude_m, segments[segment].frequency_hz);
-        raw = demand.position_m;
-        break;
+    const std::int64_t now_ns = i * period_ns;
+    loop.inbox().try_push(loop::SetpointCommand{stimulus.setpoint(now_ns + period_ns), now_ns});
+    rt::CycleInfo cycle;
+    cycle.cycle = static_cast<std::uint64_t>(i);
+    cycle.scheduled_ns = now_ns;
+    const loop::LoopSample& out = loop.step(cycle);
+    if (out.active_faults != 0 && sum.first_fault == 0) {
+      sum.first_fault = out.active_faults;
+      sum.first_fault_time_s = t;
     }
+    const control::Demand& demand = out.demand;
     TraceRow row;
-    if (smc) {
-      const control::SmcOutput out = smc->step(frame, estimate, demand, dt);
-      row.spool_demand_m = out.spool_demand_m;
-      row.smc_surface_m_s2 = out.surface_m_s2;
-      row.smc_boundary_layer_m_s2 = out.boundary_layer_m_s2;
-      row.smc_switching_gain_m_s3 = out.switching_gain_m_s3;
-      row.smc_equivalent_control_m_s3 = out.equivalent_control_m_s3;
-      row.smc_demanded_gain_m_s3 = out.demanded_gain_m_s3;
-      row.smc_region = out.inversion_region;
-      row.spool_saturated = out.spool_saturated;
+    row.spool_demand_m = out.spool_command_m;
+    if (out.controller == control::ControllerKind::kSlidingMode) {
+      row.smc_surface_m_s2 = out.smc.surface_m_s2;
+      row.smc_boundary_layer_m_s2 = out.smc.boundary_layer_m_s2;
+      row.smc_switching_gain_m_s3 = out.smc.switching_gain_m_s3;
+      row.smc_equivalent_control_m_s3 = out.smc.equivalent_control_m_s3;
+      row.smc_demanded_gain_m_s3 = out.smc.demanded_gain_m_s3;
+      row.smc_region = out.smc.inversion_region;
+      row.spool_saturated = out.smc.spool_saturated;
     } else {
-      const control::LinearOutput out = linear->step(frame, estimate, demand, dt);
-      row.spool_demand_m = out.spool_demand_m;
-      row.linear_loop_demand_m = out.loop_demand_m;
-      row.linear_proportional_m = out.proportional_term_m;
-      row.linear_acceleration_m = out.acceleration_term_m;
-      row.spool_saturated = out.spool_saturated;
+      row.linear_loop_demand_m = out.linear.loop_demand_m;
+      row.linear_proportional_m = out.linear.proportional_term_m;
+      row.linear_acceleration_m = out.linear.acceleration_term_m;
+      row.spool_saturated = out.linear.spool_saturated;
     }
-    plant.apply_valve_command(row.spool_demand_m);
+    // The plant to the end of the period, for its true state (the loop's next read finds the
+    // period done: catch-up is the backend's, nothing is left to integrate).
     plant.advance();
+    const double raw = stimulus.raw_m(t);
+    const control::StateEstimate& estimate = out.estimate;
     const plant::StateVector& x = plant.state();
     const plant::PlantSignals signals = plant.signals();
     row.time_s = t + dt;
@@ -257,7 +215,7 @@ RunResult run_scenario(const Scenario& scenario, bool keep_trace) {
     row.estimated_position_m = estimate.position_m;
     row.estimated_velocity_m_s = estimate.velocity_m_s;
     row.estimated_acceleration_m_s2 = estimate.acceleration_m_s2;
-    row.estimated_mass_ratio = estimator.output().mass_ratio;
+    row.estimated_mass_ratio = out.mass_ratio;
 
     t_log.push_back(row.time_s);
     y_log.push_back(row.position_m);
@@ -324,7 +282,7 @@ RunResult run_scenario(const Scenario& scenario, bool keep_trace) {
       sum.frequency_response.push_back(fit(d.frequency_hz, end - cycles * cycle, end));
   }
   if (!diverged && d.kind == DemandKind::kSteppedSine) {
-    for (const Segment& s : segments) {
+    for (const Stimulus::Segment& s : segments) {
       sum.frequency_response.push_back(fit(s.frequency_hz, s.measure_from_s, s.end_s - 0.5 * dt));
     }
     unwrap_phase(sum.frequency_response);
@@ -340,6 +298,16 @@ RunResult run_scenario(const Scenario& scenario, bool keep_trace) {
 }
 
 namespace {
+
+// The fault bits by name ("following_error", ...), for people and the JSON.
+nlohmann::json fault_names(std::uint32_t faults) {
+  nlohmann::json names = nlohmann::json::array();
+  for (int b = 0; b < service::kFaultCount; ++b) {
+    if ((faults & (1u << b)) != 0)
+      names.push_back(std::string(service::fault_name(static_cast<service::Fault>(1u << b))));
+  }
+  return names;
+}
 
 std::string number_or_null(double v, double scale = 1.0) {
   if (!std::isfinite(v)) return "null";
@@ -367,6 +335,10 @@ std::string format_summary(const RunSummary& s) {
       << s.peak_demand_acceleration_m_s2 << "), peak rod force " << s.peak_force_N << " N\n";
   out << "  rms tracking error " << s.rms_tracking_error_m * 1e6 << " um, spool saturated "
       << s.spool_saturated_fraction * 100.0 << " % of periods\n";
+  if (s.first_fault != 0) {
+    out << "  the service's fault monitor would have stopped the run at "
+        << s.first_fault_time_s * 1e3 << " ms: " << fault_names(s.first_fault).dump() << "\n";
+  }
   out << (s.step ? "  peak-to-peak over the last 100 ms "
                  : "  tracking-error peak-to-peak over the last 100 ms ")
       << s.final_peak_to_peak_m * 1e6 << " um";
@@ -413,6 +385,8 @@ nlohmann::json summary_json(const RunSummary& s) {
           {"peak_force_N", s.peak_force_N},
           {"rms_tracking_error_m", s.rms_tracking_error_m},
           {"spool_saturated_fraction", s.spool_saturated_fraction},
+          {"first_fault", fault_names(s.first_fault)},
+          {"first_fault_time_s", s.first_fault_time_s},
           {"bandwidth_hz", opt(s.bandwidth_hz)},
           {"phase_90_hz", opt(s.phase_90_hz)},
           {"phase_at_50hz_deg", opt(s.phase_at_50hz_deg)},

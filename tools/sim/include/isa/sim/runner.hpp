@@ -1,9 +1,14 @@
-// The closed-loop runner: plant (with its sensor model) -> state estimator -> demand ->
-// controller (SMC or linear, its own nominal model) -> valve, one 100 us period at a time,
-// as fast as the CPU allows (no DDS, no real time). The controller sees only the sensor
-// frame. Produces a trace (one row per period) and a summary. Not real-time.
+// The closed-loop runner: the service's own closed loop (isa/loop/closed_loop.hpp: backend
+// -> estimator -> demand pipeline -> controller selector -> fault monitor -> valve) on the
+// simulated plant, one 100 us period at a time, as fast as the CPU allows (no DDS, no real
+// time), driven by the scenario's demand streamed as setpoints (stimulus.hpp). The controller
+// sees only the sensor frame. Produces a trace (one row per period) and a summary. The
+// service's fault monitor runs but does not act: the summary says which fault it would have
+// raised first, and when. Not real-time.
 #pragma once
 
+#include <cmath>
+#include <cstdint>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -63,6 +68,10 @@ struct RunSummary {
   double peak_force_N = 0.0;              // rod force, |max|
   double spool_saturated_fraction = 0.0;  // of the periods
   double rms_tracking_error_m = 0.0;      // true position against the demand, after start
+  // The first fault causes the service's monitor saw (service::Fault bits; 0: none) and when:
+  // the service would have stopped the run there.
+  std::uint32_t first_fault = 0;
+  double first_fault_time_s = NAN;
   // Sine: gain and phase of position / demand. Stepped sine: the sweep and its crossings.
   std::vector<FrequencyPoint> frequency_response;
   std::optional<double> bandwidth_hz;  // -3 dB
