@@ -16,7 +16,7 @@ add_executable(isa_control_tests
   time_optimal_move.cpp
   demand_shaper_test.cpp
   controller_selector_test.cpp
-  linear_loop.cpp)
+)
 # The closed-loop tests share the study's step metrics and instability criterion (isa::sim).
-target_link_libraries(isa_control_tests PRIVATE isa::control isa::sim GTest::gtest_main)
+target_link_libraries(isa_control_tests PRIVATE isa::control isa::loop isa::sim GTest::gtest_main)
 gtest_discover_tests(isa_control_tests DISCOVERY_TIMEOUT 30)

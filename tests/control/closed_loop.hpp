@@ -1,5 +1,8 @@
-// Test harness: the SMC with the state estimator in closed loop on the simulated plant, the
-// controller seeing only the sensor frame (and its nominal model).
+// Test harness: the service's closed loop (isa/loop/closed_loop.hpp) on the simulated plant,
+// in simulated time, as the daemon and isa-sim run it: the controllers see only the sensor
+// frame and their nominal model. The demand is either planned (a function with its
+// derivatives, streamed as feed-forward setpoints one period ahead: exact at every period)
+// or a raw setpoint through the tuning's demand source.
 #pragma once
 
 #include <functional>
@@ -7,8 +10,7 @@
 
 #include "isa/control/demand.hpp"
 #include "isa/control/linear_demand_filter.hpp"
-#include "isa/control/sliding_mode_controller.hpp"
-#include "isa/control/state_estimator.hpp"
+#include "isa/loop/closed_loop.hpp"
 #include "isa/plant/parameters.hpp"
 #include "isa/sim/metrics.hpp"
 
@@ -20,25 +22,44 @@ inline Demand four_pole_step(double t, double start_m, double amplitude_m, doubl
 }
 
 struct LoopTrace {
-  std::vector<double> time_s;
-  std::vector<double> position_m;  // true piston position
+  std::vector<double> time_s;      // the end of each period
+  std::vector<double> position_m;  // true piston position then
   std::vector<double> demand_m;
   std::vector<double> spool_demand_m;
-  std::vector<SmcOutput> smc;
+  std::vector<double> transfer_offset_m;
 };
 
 struct LoopConfig {
   plant::PlantParams plant = plant::default_plant_params();
   plant::PlantParams nominal = plant::default_plant_params();
-  SmcTuning tuning;
+  // Controller, demand source, SMC and linear tuning (the linear design is made from it).
+  loop::ActiveTuning tuning = raw_smc();
+  ControllerSelector::Params selector;
+  DemandShaper::Params shaper;
   double start_position_m = 0.048;
   double duration_s = 0.3;
+  double external_force_N = 0.0;  // on the load, positive opposes extension
+  // The planned demand at time t, or (when not set) the raw setpoint at t (defaults to
+  // holding the start position).
   std::function<Demand(double)> demand;
-  // Called after each period with the time (e.g. to retune mid-run).
-  std::function<void(double, SlidingModeController&)> on_period;
+  std::function<double(double)> setpoint;
+  // Called before each period with its start time (e.g. to send a TuningCommand).
+  std::function<void(double, loop::ClosedLoop&)> on_period;
+
+  static loop::ActiveTuning raw_smc() {
+    loop::ActiveTuning tuning;
+    tuning.demand_source = DemandSource::kRaw;
+    return tuning;
+  }
 };
 
-LoopTrace run_smc_loop(const LoopConfig& config);
+LoopTrace run_loop(const LoopConfig& config);
+
+// `tuning` as the command the non-RT side would send (the linear design made for it).
+loop::TuningCommand tuning_command(const LoopConfig& config, const loop::ActiveTuning& tuning);
+
+// The largest period-to-period change of the spool demand for times in [from_s, to_s].
+double largest_spool_step(const LoopTrace& trace, double from_s, double to_s);
 
 // The study's step metrics and instability criterion (tools/sim), on a loop trace whose
 // step starts at t = 0.

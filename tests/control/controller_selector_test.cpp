@@ -10,7 +10,7 @@
 #include <numbers>
 
 #include "allocation_counter.hpp"
-#include "linear_loop.hpp"
+#include "closed_loop.hpp"
 
 namespace isa::control {
 namespace {
@@ -26,28 +26,31 @@ struct SwitchResult {
 // SMC -> linear at 0.15 s and back at 0.3 s, holding 48 mm against 1500 N or tracking a 2 Hz,
 // 2 mm sine.
 SwitchResult switch_twice(double transfer_time_constant_s, bool tracking) {
-  testing::ShapedLoopConfig config;
+  testing::LoopConfig config;
   config.plant.sensors.noise_enabled = true;
-  config.controller = ControllerKind::kSlidingMode;
+  config.tuning.controller = ControllerKind::kSlidingMode;
   config.external_force_N = tracking ? 0.0 : 1500.0;
   config.start_position_m = kHold;
   config.duration_s = 0.45;
   config.selector.transfer_time_constant_s = transfer_time_constant_s;
   if (tracking) {
     config.shaper.linear_filter.pole_frequency_hz = 100.0;
-    config.source = DemandSource::kLinearFilter;
+    config.tuning.demand_source = DemandSource::kLinearFilter;
     config.setpoint = [](double t) {
       return kHold + 2e-3 * std::sin(2.0 * std::numbers::pi * 2.0 * t);
     };
   }
-  config.on_period = [](double t, DemandShaper&, ControllerSelector& selector) {
-    if (std::abs(t - 0.15) < 0.5e-4) selector.select(ControllerKind::kLinear);
-    if (std::abs(t - 0.30) < 0.5e-4) selector.select(ControllerKind::kSlidingMode);
+  config.on_period = [&config](double t, loop::ClosedLoop& loop) {
+    loop::ActiveTuning next = config.tuning;
+    const bool switching = std::abs(t - 0.15) < 0.5e-4 || std::abs(t - 0.30) < 0.5e-4;
+    if (!switching) return;
+    next.controller = t < 0.2 ? ControllerKind::kLinear : ControllerKind::kSlidingMode;
+    loop.inbox().try_push(testing::tuning_command(config, next));
   };
-  const testing::ShapedLoopTrace trace = run_shaped_loop(config);
+  const testing::LoopTrace trace = run_loop(config);
   SwitchResult r;
-  const auto& t = trace.loop.time_s;
-  const auto& u = trace.loop.spool_demand_m;
+  const auto& t = trace.time_s;
+  const auto& u = trace.spool_demand_m;
   for (std::size_t i = 1; i < t.size(); ++i) {
     const double step = std::abs(u[i] - u[i - 1]);
     const bool near_switch = std::abs(t[i] - 0.15) < 1e-3 || std::abs(t[i] - 0.30) < 1e-3;
@@ -55,8 +58,8 @@ SwitchResult switch_twice(double transfer_time_constant_s, bool tracking) {
     if (t[i] > 0.10 && t[i] < 0.149)
       r.largest_step_steady_m = std::max(r.largest_step_steady_m, step);
     if (t[i] > 0.15) {
-      r.largest_position_error_m = std::max(
-          r.largest_position_error_m, std::abs(trace.loop.position_m[i] - trace.loop.demand_m[i]));
+      r.largest_position_error_m =
+          std::max(r.largest_position_error_m, std::abs(trace.position_m[i] - trace.demand_m[i]));
     }
   }
   return r;

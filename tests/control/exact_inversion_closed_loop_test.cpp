@@ -23,12 +23,12 @@ constexpr double kStepTime = 0.01;
 testing::StepMetrics step_at(double lambda_hz, GainInversionKind inversion) {
   LoopConfig config;
   config.plant.sensors.noise_enabled = true;
-  config.tuning.lambda_rad_s = 2.0 * std::numbers::pi * lambda_hz;
-  config.tuning.inversion = inversion;
+  config.tuning.smc.lambda_rad_s = 2.0 * std::numbers::pi * lambda_hz;
+  config.tuning.smc.inversion = inversion;
   config.start_position_m = kStart;
   config.duration_s = sim::kStabilityRunDuration_s;
   config.demand = [](double t) { return four_pole_step(t - kStepTime, kStart, kStep, 100.0); };
-  testing::StepMetrics m = testing::step_metrics(run_smc_loop(config), kStart, kStep);
+  testing::StepMetrics m = testing::step_metrics(run_loop(config), kStart, kStep);
   m.settling_time_s -= kStepTime;
   std::cout << "SMC (" << to_string(inversion) << " inversion) 4 mm step, lambda " << lambda_hz
             << " Hz: rise " << m.rise_time_s * 1e3 << " ms, 2% settling " << m.settling_time_s * 1e3
@@ -53,15 +53,6 @@ TEST(ExactInversionClosedLoop, StableAtAndBelow50HzAndLimitedByTheValveAt55Hz) {
 }
 
 // Largest period-to-period change of the spool demand in [from_s, to_s].
-double largest_spool_step(const testing::LoopTrace& trace, double from_s, double to_s) {
-  double worst = 0.0;
-  for (std::size_t i = 1; i < trace.time_s.size(); ++i) {
-    if (trace.time_s[i] < from_s || trace.time_s[i] > to_s) continue;
-    worst = std::max(worst, std::abs(trace.spool_demand_m[i] - trace.spool_demand_m[i - 1]));
-  }
-  return worst;
-}
-
 // A 10 Hz, 3 mm sine (piston at 0.19 m/s at t = 0.2 s, the spool in the dual-gain region,
 // where the piecewise model is least accurate), with the inversion `from`, switched to `to`
 // at t = 0.2 s unless they are equal.
@@ -75,7 +66,7 @@ constexpr double kSwitch_s = 0.2;
 
 SwitchRun track_sine(GainInversionKind from, GainInversionKind to) {
   LoopConfig config;
-  config.tuning.inversion = from;
+  config.tuning.smc.inversion = from;
   config.duration_s = 0.4;
   config.demand = [](double t) {
     const double w = 2.0 * std::numbers::pi * 10.0;
@@ -86,12 +77,16 @@ SwitchRun track_sine(GainInversionKind from, GainInversionKind to) {
   SmcTuning retuned;
   retuned.inversion = to;
   SwitchRun run{{}, from, -1.0};
-  config.on_period = [&](double t, SlidingModeController& smc) {
-    if (std::abs(t - kSwitch_s) < 0.5e-4) smc.set_tuning(retuned);
-    run.active_at_end = smc.active_tuning().inversion;
-    run.weight_at_end = smc.exact_inversion_weight();
+  config.on_period = [&](double t, loop::ClosedLoop& loop) {
+    if (std::abs(t - kSwitch_s) < 0.5e-4) {
+      loop::ActiveTuning next = config.tuning;
+      next.smc = retuned;
+      loop.inbox().try_push(testing::tuning_command(config, next));
+    }
+    run.active_at_end = loop.smc().active_tuning().inversion;
+    run.weight_at_end = loop.smc().exact_inversion_weight();
   };
-  run.trace = run_smc_loop(config);
+  run.trace = run_loop(config);
   return run;
 }
 
@@ -105,10 +100,11 @@ TEST(ExactInversionClosedLoop, SwitchingTheInversionWhileTrackingIsBumpless) {
   for (const GainInversionKind from : {GainInversionKind::kPiecewise, GainInversionKind::kExact}) {
     const GainInversionKind to = from == GainInversionKind::kExact ? GainInversionKind::kPiecewise
                                                                    : GainInversionKind::kExact;
-    const double steady = std::max(largest_spool_step(track_sine(from, from).trace, from_s, to_s),
-                                   largest_spool_step(track_sine(to, to).trace, from_s, to_s));
+    const double steady =
+        std::max(testing::largest_spool_step(track_sine(from, from).trace, from_s, to_s),
+                 testing::largest_spool_step(track_sine(to, to).trace, from_s, to_s));
     const SwitchRun switched = track_sine(from, to);
-    const double around = largest_spool_step(switched.trace, from_s, to_s);
+    const double around = testing::largest_spool_step(switched.trace, from_s, to_s);
     std::cout << to_string(from) << " -> " << to_string(to)
               << ": largest spool step per period after the switch " << around * 1e6
               << " um; without a switch " << steady * 1e6 << " um\n";

@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "allocation_counter.hpp"
+#include "closed_loop.hpp"
 #include "isa/plant/simulated_plant.hpp"
-#include "linear_loop.hpp"
 #include "validation_message.hpp"
 
 namespace isa::control {
@@ -314,13 +314,14 @@ TEST(LinearControllerClosedLoop, FourMillimetreStepAsTheLinearModelPredicts) {
   const testing::StepMetrics bare =
       testing::step_metrics(linear_step_response(l, kStep, 0.3), 0.0, kStep);
 
-  testing::ShapedLoopConfig config;
+  testing::LoopConfig config;
+  config.tuning.controller = ControllerKind::kLinear;
   config.plant.sensors.noise_enabled = true;  // Table 4 sensors with their noise, seeded
   config.start_position_m = kStart;
   config.duration_s = 0.3;
   config.setpoint = [](double t) { return t < kStepTime ? kStart : kStart + kStep; };
-  const testing::ShapedLoopTrace trace = run_shaped_loop(config);
-  testing::StepMetrics measured = testing::step_metrics(trace.loop, kStart, kStep);
+  const testing::LoopTrace trace = run_loop(config);
+  testing::StepMetrics measured = testing::step_metrics(trace, kStart, kStep);
   measured.settling_time_s -= kStepTime;
 
   std::printf(

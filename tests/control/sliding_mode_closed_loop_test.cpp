@@ -11,7 +11,7 @@ namespace {
 
 using testing::four_pole_step;
 using testing::LoopConfig;
-using testing::run_smc_loop;
+using testing::run_loop;
 using testing::step_metrics;
 
 constexpr double kStart = 0.048;
@@ -21,11 +21,11 @@ constexpr double kStepTime = 0.01;
 testing::StepMetrics step_at(double lambda_hz) {
   LoopConfig config;
   config.plant.sensors.noise_enabled = true;
-  config.tuning.lambda_rad_s = 2.0 * std::numbers::pi * lambda_hz;
+  config.tuning.smc.lambda_rad_s = 2.0 * std::numbers::pi * lambda_hz;
   config.start_position_m = kStart;
   config.duration_s = sim::kStabilityRunDuration_s;
   config.demand = [](double t) { return four_pole_step(t - kStepTime, kStart, kStep, 100.0); };
-  testing::StepMetrics m = step_metrics(run_smc_loop(config), kStart, kStep);
+  testing::StepMetrics m = step_metrics(run_loop(config), kStart, kStep);
   m.settling_time_s -= kStepTime;
   std::cout << "SMC 4 mm step, 77 kg, lambda " << lambda_hz << " Hz: rise " << m.rise_time_s * 1e3
             << " ms, 2% settling " << m.settling_time_s * 1e3 << " ms, overshoot "

@@ -65,22 +65,13 @@ TEST(SmcTuning, RejectionNamesFieldValueAndRange) {
 }
 
 // Largest period-to-period change of the spool demand in a window around t_change.
-double largest_spool_step(const testing::LoopTrace& trace, double from_s, double to_s) {
-  double worst = 0.0;
-  for (std::size_t i = 1; i < trace.time_s.size(); ++i) {
-    if (trace.time_s[i] < from_s || trace.time_s[i] > to_s) continue;
-    worst = std::max(worst, std::abs(trace.spool_demand_m[i] - trace.spool_demand_m[i - 1]));
-  }
-  return worst;
-}
-
 TEST(SmcTuning, ChangeWhileTrackingIsBumpless) {
   // Track a 5 Hz, 1 mm sine (non-zero errors, so lambda matters), retune lambda from 30 to
   // 45 Hz and eta by 10x at t = 0.15 s. The spool demand must not step at the change: its
   // largest period-to-period change around the switch stays within what steady tracking
   // produces with either tuning.
   testing::LoopConfig config;
-  config.tuning.lambda_rad_s = 2.0 * std::numbers::pi * 30.0;
+  config.tuning.smc.lambda_rad_s = 2.0 * std::numbers::pi * 30.0;
   config.duration_s = 0.25;
   config.demand = [](double t) {
     const double w = 2.0 * std::numbers::pi * 5.0;
@@ -89,13 +80,17 @@ TEST(SmcTuning, ChangeWhileTrackingIsBumpless) {
   };
   SmcTuning retuned;
   retuned.eta_m_s3 = 5000.0;
-  config.on_period = [&](double t, SlidingModeController& smc) {
-    if (std::abs(t - 0.15) < 0.5e-4) smc.set_tuning(retuned);
+  config.on_period = [&](double t, loop::ClosedLoop& loop) {
+    if (std::abs(t - 0.15) < 0.5e-4) {
+      loop::ActiveTuning next = config.tuning;
+      next.smc = retuned;
+      loop.inbox().try_push(testing::tuning_command(config, next));
+    }
   };
-  const testing::LoopTrace trace = run_smc_loop(config);
-  const double before = largest_spool_step(trace, 0.10, 0.149);
-  const double around = largest_spool_step(trace, 0.149, 0.17);
-  const double after = largest_spool_step(trace, 0.20, 0.25);
+  const testing::LoopTrace trace = run_loop(config);
+  const double before = testing::largest_spool_step(trace, 0.10, 0.149);
+  const double around = testing::largest_spool_step(trace, 0.149, 0.17);
+  const double after = testing::largest_spool_step(trace, 0.20, 0.25);
   std::cout << "largest spool step per period: before the retune " << before * 1e6
             << " um, around it " << around * 1e6 << " um, after it " << after * 1e6 << " um\n";
   EXPECT_LE(around, 1.5 * std::max(before, after));

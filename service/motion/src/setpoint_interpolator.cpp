@@ -11,6 +11,17 @@ double lerp(double a, double b, double f) {
 
 }  // namespace
 
+TimedSetpoint planned_setpoint(std::int64_t time_ns, const control::Demand& demand) {
+  TimedSetpoint setpoint;
+  setpoint.time_ns = time_ns;
+  setpoint.position_m = demand.position_m;
+  setpoint.has_feed_forward = true;
+  setpoint.velocity_m_s = demand.velocity_m_s;
+  setpoint.acceleration_m_s2 = demand.acceleration_m_s2;
+  setpoint.jerk_m_s3 = demand.jerk_m_s3;
+  return setpoint;
+}
+
 SetpointInterpolator::SetpointInterpolator(const Params& params)
     : params_(params), interval_ns_(params.initial_interval_ns) {
   restart(0, control::Demand{});

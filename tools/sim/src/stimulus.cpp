@@ -79,27 +79,20 @@ double Stimulus::raw_m(double t_s) const {
 motion::TimedSetpoint Stimulus::setpoint(std::int64_t time_ns) const {
   const DemandSpec& d = demand_;
   const double t = static_cast<double>(time_ns) * 1e-9;
-  motion::TimedSetpoint sp;
-  sp.time_ns = time_ns;
-  sp.position_m = raw_m(t);
-  sp.has_feed_forward = true;
   if (d.kind == DemandKind::kStep || d.kind == DemandKind::kRamp) {
+    const double raw = raw_m(t);
+    const bool ramping = d.kind == DemandKind::kRamp && t >= d.start_time_s &&
+                         std::abs(raw - start_m_) < std::abs(d.amplitude_m);
+    const double velocity = ramping ? std::copysign(d.ramp_velocity_m_s, d.amplitude_m) : 0.0;
+    motion::TimedSetpoint sp = motion::planned_setpoint(time_ns, {raw, velocity, 0.0, 0.0});
     sp.use_generator = d.shaping != Shaping::kRaw;
-    const double since = t - d.start_time_s;
-    const bool ramping = d.kind == DemandKind::kRamp && since >= 0.0 &&
-                         std::abs(sp.position_m - start_m_) < std::abs(d.amplitude_m);
-    if (ramping) sp.velocity_m_s = std::copysign(d.ramp_velocity_m_s, d.amplitude_m);
     return sp;
   }
-  const control::Demand demand =
-      d.kind == DemandKind::kSine
-          ? sine(t - d.start_time_s, start_m_, d.amplitude_m, d.frequency_hz)
-          : sine(t - segment_at(t).start_s, start_m_, d.amplitude_m, segment_at(t).frequency_hz);
-  sp.position_m = demand.position_m;
-  sp.velocity_m_s = demand.velocity_m_s;
-  sp.acceleration_m_s2 = demand.acceleration_m_s2;
-  sp.jerk_m_s3 = demand.jerk_m_s3;
-  return sp;
+  const Segment* segment = d.kind == DemandKind::kSteppedSine ? &segment_at(t) : nullptr;
+  return motion::planned_setpoint(
+      time_ns, segment != nullptr
+                   ? sine(t - segment->start_s, start_m_, d.amplitude_m, segment->frequency_hz)
+                   : sine(t - d.start_time_s, start_m_, d.amplitude_m, d.frequency_hz));
 }
 
 }  // namespace isa::sim

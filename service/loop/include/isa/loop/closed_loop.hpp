@@ -121,6 +121,7 @@ class ClosedLoop {
   const control::StateEstimator& estimator() const { return estimator_; }
   const control::NominalModel& model() const { return model_; }
   const control::ControllerSelector& selector() const { return selector_; }
+  const control::SlidingModeController& smc() const { return smc_; }
 
  private:
   void take_commands();

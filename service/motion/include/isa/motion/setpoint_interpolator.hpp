@@ -45,6 +45,11 @@ struct TimedSetpoint {
   double jerk_m_s3 = 0.0;      // feed-forward, used when has_feed_forward
 };
 
+// A planned demand (position and its derivatives, e.g. computed ahead by the caller) as the
+// setpoint that applies at `time_ns`, the derivatives as feed-forward. Sent at least one
+// interval ahead, the interpolator hands it over exactly at its time.
+TimedSetpoint planned_setpoint(std::int64_t time_ns, const control::Demand& demand);
+
 class SetpointInterpolator {
  public:
   struct Params {
