@@ -1,5 +1,6 @@
 # The ISA plant model: parameters (and the strict YAML loading shared by every configuration
-# file), valve, lands, chambers, friction, load, sensors, and the simulated backend.
+# file), valve, lands, chambers, friction, load, sensors, the simulated backend and the
+# fault-injecting test backend.
 isa_add_library(plant
   SOURCES
     src/field_visitor.cpp
@@ -13,6 +14,7 @@ isa_add_library(plant
     src/transport_delay.cpp
     src/sensor_model.cpp
     src/simulated_plant.cpp
+    src/fault_injecting_backend.cpp
   LINK Eigen3::Eigen yaml-cpp)
 target_compile_definitions(isa_plant PRIVATE
   ISA_INSTALL_DATADIR="${ISA_INSTALL_DATADIR}"

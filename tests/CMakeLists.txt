@@ -6,7 +6,11 @@ add_executable(isa_plant_tests
   plant/spool_land_test.cpp
   plant/plant_physics_test.cpp
   plant/sensor_model_test.cpp
-  plant/spool_dynamics_test.cpp)
+  plant/spool_dynamics_test.cpp
+  plant/simulated_backend_test.cpp
+  plant/fault_injecting_backend_test.cpp
+  control/allocation_counter.cpp)
+target_include_directories(isa_plant_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/control)
 target_link_libraries(isa_plant_tests PRIVATE isa::plant GTest::gtest_main)
 target_compile_definitions(isa_plant_tests PRIVATE ISA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(isa_plant_tests DISCOVERY_TIMEOUT 30)
