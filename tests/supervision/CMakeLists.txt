@@ -5,6 +5,7 @@ add_executable(isa_supervision_tests
   fault_monitor_test.cpp
   safe_action_test.cpp
   supervised_loop_test.cpp
+  link_check_test.cpp
   ${PROJECT_SOURCE_DIR}/tests/control/allocation_counter.cpp)
 target_include_directories(isa_supervision_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/control)
 target_link_libraries(isa_supervision_tests PRIVATE isa::supervision GTest::gtest_main)

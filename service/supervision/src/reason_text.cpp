@@ -20,4 +20,19 @@ ReasonText& ReasonText::operator<<(double value) {
   return *this;
 }
 
+ReasonText& ReasonText::operator<<(Integer value) {
+  const auto result =
+      std::to_chars(buffer_.data() + length_, buffer_.data() + kCapacity, value.value);
+  if (result.ec == std::errc()) length_ = static_cast<std::size_t>(result.ptr - buffer_.data());
+  return *this;
+}
+
+ReasonText& ReasonText::operator<<(Hex value) {
+  *this << "0x";
+  const auto result =
+      std::to_chars(buffer_.data() + length_, buffer_.data() + kCapacity, value.value, 16);
+  if (result.ec == std::errc()) length_ = static_cast<std::size_t>(result.ptr - buffer_.data());
+  return *this;
+}
+
 }  // namespace isa::supervision

@@ -5,9 +5,18 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <string_view>
 
 namespace isa::supervision {
+
+// Whole numbers in a reason, in full ("12000") and in hex ("0x24", for status words).
+struct Integer {
+  std::int64_t value;
+};
+struct Hex {
+  std::uint64_t value;
+};
 
 class ReasonText {
  public:
@@ -16,6 +25,8 @@ class ReasonText {
   ReasonText& operator<<(std::string_view text);
   // `value` with up to 4 significant digits ("5.3", "0.002", "1.2e+05").
   ReasonText& operator<<(double value);
+  ReasonText& operator<<(Integer value);
+  ReasonText& operator<<(Hex value);
 
   void clear() { length_ = 0; }
   std::string_view view() const { return {buffer_.data(), length_}; }
