@@ -14,6 +14,7 @@ SimulatedPlant::SimulatedPlant(const PlantParams& params, double initial_positio
              params.integration.substeps),
       sensors_(params.sensors, params.geometry.stroke_m, params.integration.control_period_s),
       period_s_(params.integration.control_period_s),
+      period_ns_(std::max<std::int64_t>(1, std::llround(period_s_ * 1e9))),
       substeps_(params.integration.substeps) {
   const double start =
       initial_position_m >= 0.0 ? initial_position_m : 0.5 * params.geometry.stroke_m;
@@ -45,18 +46,21 @@ BackendResult SimulatedPlant::activate() {
 }
 
 ReadStatus SimulatedPlant::read(std::int64_t now_ns, BackendFrame& frame) {
+  const auto periods = static_cast<std::int64_t>(period_);
   const bool first = !origin_set_;
   if (first) {
-    origin_ns_ = now_ns - std::llround(time_s() * 1e9);
+    origin_ns_ = now_ns - periods * period_ns_;
     origin_set_ = true;
   }
-  const double elapsed_periods = static_cast<double>(now_ns - origin_ns_) * 1e-9 / period_s_;
-  const auto due = static_cast<std::uint64_t>(std::max(0.0, std::floor(elapsed_periods + 1e-6)));
+  // Whole periods only, in integers: exact however long it runs.
+  const std::int64_t elapsed_ns = now_ns - origin_ns_;
+  const std::uint64_t due =
+      elapsed_ns > 0 ? static_cast<std::uint64_t>(elapsed_ns / period_ns_) : 0;
   while (period_ < due) advance();
   const bool fresh = first || period_ != last_read_period_;
   last_read_period_ = period_;
   frame.sensors = frame_;
-  frame.receipt_ns = origin_ns_ + std::llround(time_s() * 1e9);
+  frame.receipt_ns = origin_ns_ + static_cast<std::int64_t>(period_) * period_ns_;
   frame.device_sequence = static_cast<std::uint32_t>(period_);
   frame.device_status = 0;
   frame.frames_lost = 0;

@@ -117,6 +117,23 @@ TEST(SimulatedBackend, ReadOncePerPeriodGivesConsecutiveSequenceAndReceiptTimes)
   }
 }
 
+// A control period that is not a whole number of nanoseconds (3 kHz): a loop clocked in
+// whole nanoseconds (llround(period * 1e9), as rt::PeriodicLoop is) still gets one period per
+// read, with receipt times on its own clock, for as long as it runs.
+TEST(SimulatedBackend, APeriodOfFractionalNanosecondsKeepsInStepWithTheLoop) {
+  PlantParams params = default_plant_params();
+  params.integration.control_period_s = 1.0 / 3000.0;
+  SimulatedPlant plant(params);
+  const std::int64_t loop_period_ns = std::llround(params.integration.control_period_s * 1e9);
+  plant.activate();
+  BackendFrame frame;
+  for (std::int64_t k = 0; k < 2000; ++k) {
+    ASSERT_EQ(plant.read(kStart_ns + k * loop_period_ns, frame), ReadStatus::kFresh) << k;
+    ASSERT_EQ(plant.period_count(), static_cast<std::uint64_t>(k)) << k;
+    ASSERT_EQ(frame.receipt_ns, kStart_ns + k * loop_period_ns) << k;
+  }
+}
+
 // write() clamps to the spool range and takes a non-finite demand as null: compared with a
 // plant commanded through apply_valve_command() with the clamped value.
 TEST(SimulatedBackend, WriteClampsAndANonFiniteDemandIsNull) {

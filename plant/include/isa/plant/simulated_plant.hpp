@@ -6,7 +6,8 @@
 // time; each read() integrates the whole periods up to its time with the command last
 // written (a late wake-up is caught up here, so plant time stays exact) and returns the
 // frame sampled at the end of them: kFresh if at least one period ran (or it is the first
-// frame), else kStale. The simulated device never loses a frame nor faults.
+// frame), else kStale. The frame's receipt time is the end of its period on the loop's clock,
+// its device sequence the period count. The simulated device never loses a frame nor faults.
 //
 // The true state and the disturbance inputs are for tests and tools only; a controller gets
 // the SensorFrame and nothing else.
@@ -62,6 +63,9 @@ class SimulatedPlant final : public ActuatorBackend {
   TransportDelay delay_;
   SensorModel sensors_;
   double period_s_;
+  // The period on the loop's clock, in whole nanoseconds as the loop counts it (a period of
+  // 1/3000 s runs 333333.33 ns of plant time per 333333 ns of loop time: the two stay in step).
+  std::int64_t period_ns_;
   int substeps_;
   double command_m_ = 0.0;
   PlantInputs inputs_;
