@@ -23,9 +23,11 @@
 namespace isa::plant {
 
 // What a read() found. Fresh: a new frame. Stale: no new frame since the last read (the
-// previous one is returned again). Lost: the link knows a frame did not come (a gap in the
-// device's sequence, or nothing for longer than the device's frame period). DeviceFault: a
-// frame came whose status word says the device has faulted.
+// previous one is returned again). Lost: no new frame, and the link knows one was due and did
+// not come (nothing for longer than the device's frame period). DeviceFault: a frame came
+// whose status word says the device has faulted. Each frame a link misses is reported once:
+// by a kLost read, or in the frames_lost of the next frame that comes (a gap in the device's
+// sequence), never both, so a loop can count kLost reads plus frames_lost.
 enum class ReadStatus : std::uint8_t { kFresh, kStale, kLost, kDeviceFault };
 
 // Lifecycle results (ros2_control's return_type).
