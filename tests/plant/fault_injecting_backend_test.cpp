@@ -227,6 +227,39 @@ TEST(FaultInjectingBackend, LinkLossIsLostEveryReadAndReportedOnce) {
   EXPECT_EQ(rig.injector().counts().dropped, 0u);
 }
 
+// A device slower than the loop (1 kHz frames, 10 kHz reads): its own stale reads pass
+// through and are not counted as injected; a drop hits the next frame that comes.
+TEST(FaultInjectingBackend, ASlowerDevicesStaleReadsPassThrough) {
+  PlantParams params = moving_params();
+  params.integration.control_period_s = 1e-3;
+  SimulatedPlant plant(params);
+  FaultInjectingBackend injector(plant, {}, {event(InjectedFault::kDrop, 25, 1)});
+  injector.activate();
+  BackendFrame frame;
+  std::vector<ReadStatus> got;
+  for (int i = 0; i < 50; ++i) got.push_back(injector.read(kStart_ns + i * kPeriod_ns, frame));
+  for (int i = 0; i < 50; ++i) {
+    // A frame every 10th cycle; the drop in cycle 25 finds none to drop.
+    EXPECT_EQ(got[i], i % 10 == 0 ? ReadStatus::kFresh : ReadStatus::kStale) << i;
+  }
+  EXPECT_EQ(injector.counts().dropped, 0u);  // no frame came in cycle 25
+  EXPECT_EQ(injector.counts().stale, 0u);
+
+  FaultInjectingBackend dropping(plant, {}, {event(InjectedFault::kDrop, 30, 1)});
+  dropping.activate();
+  got.clear();
+  for (int i = 0; i < 50; ++i) {
+    got.push_back(dropping.read(kStart_ns + 10'000'000 + i * kPeriod_ns, frame));
+    if (i == 40) {
+      EXPECT_EQ(frame.frames_lost, 1u);
+    }
+  }
+  EXPECT_EQ(got[30], ReadStatus::kStale);
+  EXPECT_EQ(got[40], ReadStatus::kFresh);
+  EXPECT_EQ(dropping.counts().dropped, 1u);
+  EXPECT_EQ(dropping.counts().stale, 1u);
+}
+
 FaultInjectingBackend::Params random_params(int seed) {
   FaultInjectingBackend::Params p;
   p.seed = seed;

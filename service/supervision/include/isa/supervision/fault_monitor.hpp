@@ -25,7 +25,8 @@
 //    hard_stroke_margin_m, at once (the estimate is already filtered, and the project's
 //    estimator projects onto the stroke, so this guards a link's encoder or another estimator).
 // Each check clears as soon as its cause goes. Backend link and RT overrun are the loop's
-// own to detect (it knows its frames and wake-ups); this monitor never sets them.
+// own to detect (it knows its frames and wake-ups: LinkCheck, link_check.hpp, for the
+// frames); this monitor never sets them.
 //
 // A non-finite or non-positive dt_s counts as the nominal period.
 #pragma once
