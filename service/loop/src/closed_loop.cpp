@@ -46,6 +46,7 @@ ClosedLoop::ClosedLoop(plant::ActuatorBackend& backend, const ClosedLoopParams& 
       selector_(model_, smc_, linear_, params.tuning.controller, params.selector),
       pipeline_(model_, pipeline_params(params)),
       monitor_(params.supervision, params.device, params.period_s),
+      link_(params.link, backend.control_period_s(), params.period_s),
       retract_spool_m_(
           supervision::retract_spool_command_m(params.supervision, params.device.valve)) {}
 
@@ -126,13 +127,14 @@ double ClosedLoop::close_loop(std::int64_t now_ns, double dt, service::LimitFlag
   return spool_m;
 }
 
-void ClosedLoop::latch_fault(service::FaultSet faults) {
+void ClosedLoop::latch_fault(service::FaultSet faults, service::FaultSet link_faults) {
   const bool was_closed = pipeline_.mode() != motion::PipelineMode::kOpenLoop;
   latched_faults_ |= faults;
   if (fault_latched_) return;
   fault_latched_ = true;
-  const std::string_view reason =
-      monitor_.first_fault() != 0 ? monitor_.first_fault_reason() : loop_fault_reason_.view();
+  const std::string_view reason = monitor_.first_fault() != 0 ? monitor_.first_fault_reason()
+                                  : link_faults != 0          ? link_.reason()
+                                                              : loop_fault_reason_.view();
   const std::size_t n = std::min(reason.size(), fault_reason_.size() - 1);
   std::copy_n(reason.begin(), n, fault_reason_.begin());
   fault_reason_[n] = '\0';
@@ -188,6 +190,7 @@ const LoopSample& ClosedLoop::step(const rt::CycleInfo& info, service::FaultSet 
   event_count_ = 0;
   sample_.time_ns = now_ns;
   sample_.read_status = backend_.read(now_ns, frame_);
+  const service::FaultSet link_faults = link_.step(sample_.read_status, frame_, now_ns);
   const double sensor_dt = frame_dt(frame_.sensors);
   sample_.estimate = estimator_.step(frame_.sensors, sensor_dt);
   if (loop_faults != 0 && monitor_.first_fault() == 0) {
@@ -196,6 +199,10 @@ const LoopSample& ClosedLoop::step(const rt::CycleInfo& info, service::FaultSet 
   }
   loop_faults |= stall_faults(info);
   take_commands();
+  // The link's and the loop's own faults are known before the controller runs: the safe
+  // state takes this cycle's command already.
+  const service::FaultSet early_faults = link_faults | loop_faults;
+  if (early_faults != 0 && params_.act_on_faults) latch_fault(early_faults, link_faults);
 
   service::LimitFlags limit_flags = 0;
   double spool_m = 0.0;
@@ -213,9 +220,9 @@ const LoopSample& ClosedLoop::step(const rt::CycleInfo& info, service::FaultSet 
   const service::FaultSet faults =
       monitor_.step(frame_.sensors, sample_.estimate, pipeline_.output().demand, spool_m,
                     judged_closed, sensor_dt, pipeline_.motion().demand_oscillates()) |
-      loop_faults;
+      early_faults;
   if (faults != 0 && params_.act_on_faults) {
-    latch_fault(faults);
+    latch_fault(faults, link_faults);
     if (!std::isfinite(spool_m)) spool_m = 0.0;
   }
   motion::MotionEvent event;

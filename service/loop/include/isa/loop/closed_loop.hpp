@@ -1,7 +1,7 @@
 // The closed loop of one actuator, wired in one place (issue 12 item 1). One step() per loop
 // cycle:
 //
-//   commands (inbox, in order) -> backend.read(now) -> link check -> state estimator
+//   backend.read(now) -> link check -> state estimator -> commands (inbox, in order)
 //     -> demand pipeline (setpoints, motions, hold, stop) -> controller selector (SMC / linear)
 //     -> fault monitor -> safe state on the first fault -> backend.write(spool command, now)
 //
@@ -43,6 +43,7 @@
 #include "isa/service/fault.hpp"
 #include "isa/service/service_config.hpp"
 #include "isa/supervision/fault_monitor.hpp"
+#include "isa/supervision/link_check.hpp"
 #include "isa/supervision/reason_text.hpp"
 
 namespace isa::loop {
@@ -59,6 +60,7 @@ struct ClosedLoopParams {
   ActiveTuning tuning;  // in force from the start
   service::Supervision supervision;
   service::SafeState safe_state = service::SafeState::kHold;
+  supervision::LinkCheck::Params link;  // frames missed in a row: backend_link fault
   // A loop stall (info.latency_ns) longer than this is an rt_overrun fault: a device does not
   // wait for the loop. 0: stalls are not faults (the simulated plant waits).
   std::int64_t max_stall_ns = 0;
@@ -122,6 +124,7 @@ class ClosedLoop {
   const control::NominalModel& model() const { return model_; }
   const control::ControllerSelector& selector() const { return selector_; }
   const control::SlidingModeController& smc() const { return smc_; }
+  const supervision::LinkCheck& link() const { return link_; }
 
  private:
   void take_commands();
@@ -133,7 +136,7 @@ class ClosedLoop {
   // One closed-loop cycle following the demand pipeline: the spool command.
   double close_loop(std::int64_t now_ns, double dt, service::LimitFlags& limit_flags);
   double safe_command(std::int64_t now_ns, double dt, service::LimitFlags& limit_flags);
-  void latch_fault(service::FaultSet faults);
+  void latch_fault(service::FaultSet faults, service::FaultSet link_faults);
   service::FaultSet stall_faults(const rt::CycleInfo& info);
   double frame_dt(const plant::SensorFrame& frame);
 
@@ -146,6 +149,7 @@ class ClosedLoop {
   control::ControllerSelector selector_;
   motion::DemandPipeline pipeline_;
   supervision::FaultMonitor monitor_;
+  supervision::LinkCheck link_;
   double retract_spool_m_;
   CommandInbox inbox_;
 
