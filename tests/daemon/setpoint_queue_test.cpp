@@ -88,7 +88,9 @@ class SetpointQueue : public ::testing::Test {
 TEST_F(SetpointQueue, ABurstBeyondTheInterpolatorIsCarriedInOrderAndTheRestCounted) {
   activate();
   const double start_m = last_.loop.demand.position_m;
-  const std::int64_t t0 = sim_ns_ + 5'000'000;
+  // Ahead of the DDS side's clock (it stamps the arrivals) by far more than a loaded machine
+  // can lag between these calls: each point is still ahead when it arrives.
+  const std::int64_t t0 = rt::monotonic_now_ns() + 100'000'000;
   for (int k = 0; k < 20; ++k) {
     EXPECT_FALSE(setpoint(start_m + 1e-4 * (k + 1), t0 + k * 1'000'000)) << k;
   }
