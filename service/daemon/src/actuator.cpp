@@ -45,7 +45,9 @@ void Actuator::step(const rt::CycleInfo& info, service::FaultSet loop_faults,
                       sample.active_faults,
                       loop_.latched_faults(),
                       {},
-                      loop_.refused_setpoints()};
+                      loop_.refused_setpoints(),
+                      loop_.link().counts(),
+                      loop_.link().max_frame_age_ns()};
   const std::string_view reason = loop_.fault_reason();
   std::copy_n(reason.begin(), std::min(reason.size(), feedback.fault_reason.size() - 1),
               feedback.fault_reason.begin());

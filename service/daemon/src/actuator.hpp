@@ -40,6 +40,8 @@ struct RtFeedback {
   // Setpoints the RT side refused (a motion running, the state left ACTIVE, the safe state),
   // since start.
   std::uint64_t rt_refused_setpoints = 0;
+  supervision::LinkCheck::Counts link;  // the backend's frames, since start
+  std::int64_t frame_age_max_ns = 0;
 };
 
 // RT -> non-RT through the telemetry ring.

@@ -362,6 +362,8 @@ void ActuatorSupervisor::poll() {
   collect_motion_updates();
   const RtFeedback& fb = actuator_.feedback_out.read();
   rt_refused_setpoints_ = fb.rt_refused_setpoints;
+  link_ = fb.link;
+  frame_age_max_ns_ = fb.frame_age_max_ns;
   // A fault the RT side latched may be gone again by the time this runs (the feedback is a
   // 1 kHz latest value): its latched set tells, once it runs the current epoch (right after a
   // RESET its latched set is still the old one).
@@ -415,6 +417,11 @@ void ActuatorSupervisor::fill_status(isa_v2_Status& st) const {
   st.last_rejected_setpoint_client_id = last_rejected_setpoint_client_;
   copy_text(st.last_setpoint_rejection, last_setpoint_rejection_);
   st.rt_refused_setpoints = rt_refused_setpoints_;
+  st.backend_link.fresh_frames = link_.fresh;
+  st.backend_link.stale_reads = link_.stale;
+  st.backend_link.frames_lost = link_.frames_lost;
+  st.backend_link.device_faults = link_.device_faults;
+  st.backend_link.frame_age_max_ns = frame_age_max_ns_;
   st.dropped_setpoints = sender_.dropped_setpoints();
   st.owner_client_id = gate_.owner();
   copy_text(st.owner_name, gate_.owner_name());
