@@ -1,3 +1,4 @@
+add_subdirectory(signal)
 add_subdirectory(control)
 add_subdirectory(state_machine)
 add_subdirectory(config)

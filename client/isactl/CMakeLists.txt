@@ -13,8 +13,9 @@ add_library(isactl_core STATIC
   src/motion_commands.cpp
   src/watch.cpp)
 target_include_directories(isactl_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
-# isa::sim for the step metrics and the sweep's bandwidth (the library itself stays DDS-only).
-target_link_libraries(isactl_core PUBLIC isa::client isa::sim CLI11::CLI11
+# isa::signal for the step metrics and the sweep's bandwidth (a leaf library: no plant, no
+# controllers; ctest -R isa_client_link_layers checks that no client target links those).
+target_link_libraries(isactl_core PUBLIC isa::client isa::signal CLI11::CLI11
                       nlohmann_json::nlohmann_json)
 
 add_executable(isactl src/main.cpp)

@@ -13,7 +13,8 @@ The title comes from the header block: actuator name and id, controller, demand 
 lambda.
 
 --step-metrics prints, for each step of the demand, the piston's rise time (10-90 %), 2 %
-settling time and overshoot, defined as in isa-sim (tools/sim/include/isa/sim/metrics.hpp).
+settling time and overshoot, defined as in isa-sim and isactl (isa::signal::step_metrics,
+service/signal/include/isa/signal/step_metrics.hpp).
 A step is a move of the demand between two rest levels: the demand is at rest at a sample
 when it stays within 1 um over the next 20 ms; a step goes from one rest stretch to the next,
 if their levels are at least --min-step-mm apart. It starts at the first sample whose demand

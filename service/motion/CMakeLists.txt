@@ -4,8 +4,7 @@ isa_add_library(motion
     src/motion_spec.cpp
     src/setpoint_interpolator.cpp
     src/sine_profile.cpp
-    src/frequency_response.cpp
     src/stopping.cpp
     src/motion_runner.cpp
     src/demand_pipeline.cpp
-  LINK isa::control isa::plant)
+  LINK isa::control isa::plant isa::signal)

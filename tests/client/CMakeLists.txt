@@ -22,3 +22,13 @@ target_compile_definitions(isa_client_tests PRIVATE
   ISA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(isa_client_tests isa-service isactl)
 gtest_discover_tests(isa_client_tests DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 60)
+
+# Layering: no client target links the plant, the controllers, the study or the motion code,
+# directly or transitively (the target graph of this build tree, cmake --graphviz).
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_FOUND)
+  add_test(NAME isa_client_link_layers
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_client_links.py
+            --cmake ${CMAKE_COMMAND} --build-dir ${PROJECT_BINARY_DIR}
+            --out ${CMAKE_CURRENT_BINARY_DIR}/link-graph)
+endif()

@@ -8,7 +8,8 @@ add_executable(isa_record_tests
   record_process_test.cpp
   plot_script_test.cpp
   ../control/allocation_counter.cpp)
-target_link_libraries(isa_record_tests PRIVATE isa_record_core isa_idl_test_support
+# isa::signal: the plot script's step metrics are checked against the C++ ones.
+target_link_libraries(isa_record_tests PRIVATE isa_record_core isa::signal isa_idl_test_support
                       GTest::gtest_main)
 target_compile_definitions(isa_record_tests PRIVATE
   ISA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

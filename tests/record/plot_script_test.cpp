@@ -1,7 +1,9 @@
 // plot_recording.py on a recording of a known response: two demand steps followed by an
 // analytic second-order response (zeta 0.5, 20 Hz); --step-metrics must find both steps and
-// give their rise, settling and overshoot as measured here on a 1 us grid; the four PNGs are
-// written. Skipped where python3 lacks numpy or matplotlib.
+// give their rise, settling and overshoot as measured here on a 1 us grid, and the same
+// figures as the C++ step metrics (isa::signal::step_metrics, which isa-sim and isactl use) on
+// the same samples; the four PNGs are written. Skipped where python3 lacks numpy or
+// matplotlib.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,6 +15,7 @@
 #include <vector>
 
 #include "isa/record/recorder.hpp"
+#include "isa/signal/step_metrics.hpp"
 #include "recording_parser.hpp"
 #include "temporary_directory.hpp"
 
@@ -65,6 +68,23 @@ std::string run(const std::string& command) {
   return output;
 }
 
+// The recording's piston: 50 -> 54 mm at 0.1 s, 54 -> 52 mm at 0.5 s.
+double piston_position_m(double t) {
+  return 0.050 + 0.004 * unit_step_response(t - 0.1) - 0.002 * unit_step_response(t - 0.5);
+}
+
+// The C++ step metrics of the recording's samples over [begin_s, end_s) (each step's window
+// as the script takes it: from the step to the end of its new level).
+signal::StepMetrics cpp_metrics(double begin_s, double end_s, double start_m, double step_m) {
+  std::vector<double> t, y;
+  for (int k = 0; k < 1000; ++k) {
+    if (k * 1e-3 < begin_s - 1e-9 || k * 1e-3 >= end_s - 1e-9) continue;
+    t.push_back(k * 1e-3);
+    y.push_back(piston_position_m(t.back()));
+  }
+  return signal::step_metrics(t, y, begin_s, start_m, step_m);
+}
+
 TEST(PlotScript, StepMetricsAndPlotsOfAKnownResponse) {
   if (std::system((python() + " -c 'import numpy, matplotlib' 2>/dev/null").c_str()) != 0)
     GTEST_SKIP() << python() << " has no numpy/matplotlib";
@@ -81,8 +101,7 @@ TEST(PlotScript, StepMetricsAndPlotsOfAKnownResponse) {
       isa_v2_Telemetry sample = test::patterned_telemetry(1, static_cast<std::uint64_t>(k + 1));
       sample.sample_time_ns = static_cast<std::int64_t>(k) * 1'000'000;
       sample.demand_position_m = k < 100 ? 0.050 : (k < 500 ? 0.054 : 0.052);
-      sample.piston_position_m =
-          0.050 + 0.004 * unit_step_response(t - 0.1) - 0.002 * unit_step_response(t - 0.5);
+      sample.piston_position_m = piston_position_m(t);
       recorder.on_telemetry(sample, sample.sample_time_ns);
     }
     recorder.finish(1'000'000'000);
@@ -118,6 +137,15 @@ TEST(PlotScript, StepMetricsAndPlotsOfAKnownResponse) {
     EXPECT_NEAR(std::stod(steps[i][5]), expected.settling_ms, 0.3) << output;
     EXPECT_NEAR(std::stod(steps[i][6]), expected.overshoot_pct, 0.1) << output;
     EXPECT_EQ(steps[i][7], "yes") << output;
+  }
+  // The same figures as the C++ metrics, to the script's printed precision (0.01).
+  const signal::StepMetrics cpp[] = {cpp_metrics(0.1, 0.5, 0.050, 0.004),
+                                     cpp_metrics(0.5, 1.0, 0.054, -0.002)};
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    EXPECT_NEAR(std::stod(steps[i][4]), cpp[i].rise_time_s * 1e3, 0.006) << "step " << i + 1;
+    EXPECT_NEAR(std::stod(steps[i][5]), cpp[i].settling_time_s * 1e3, 0.006) << "step " << i + 1;
+    EXPECT_NEAR(std::stod(steps[i][6]), cpp[i].overshoot_pct, 0.006) << "step " << i + 1;
+    EXPECT_TRUE(cpp[i].settled) << "step " << i + 1;
   }
   EXPECT_EQ(steps[0][2], "50.000");
   EXPECT_EQ(steps[1][3], "52.000");

@@ -12,7 +12,7 @@
 #include "isa/client/errors.hpp"
 #include "isa/client/telemetry_subscription.hpp"
 #include "isa/client/text.hpp"
-#include "isa/sim/metrics.hpp"
+#include "isa/signal/frequency_response.hpp"
 #include "output.hpp"
 #include "step_response.hpp"
 
@@ -128,22 +128,22 @@ std::string fault_reason(Context& context, std::uint32_t id, std::uint32_t seen_
   return text;
 }
 
-std::vector<isa::sim::FrequencyPoint> frequency_points(const isa::client::MotionResult& result) {
-  std::vector<isa::sim::FrequencyPoint> points;
+std::vector<isa::signal::FrequencyPoint> frequency_points(const isa::client::MotionResult& result) {
+  std::vector<isa::signal::FrequencyPoint> points;
   for (const isa::client::SweepPoint& p : result.sweep)
     points.push_back({p.frequency_Hz, p.gain, p.phase_rad});
-  isa::sim::unwrap_phase(points);
+  isa::signal::unwrap_phase(points);
   return points;
 }
 
 void print_sweep(const Context& context, Json& json, const isa::client::MotionResult& r) {
-  const std::vector<isa::sim::FrequencyPoint> points = frequency_points(r);
-  const std::optional<double> bandwidth = isa::sim::bandwidth_hz(points);
+  const std::vector<isa::signal::FrequencyPoint> points = frequency_points(r);
+  const std::optional<double> bandwidth = isa::signal::bandwidth_hz(points);
   const std::optional<double> phase_90 =
-      isa::sim::phase_crossing_hz(points, -std::numbers::pi / 2.0);
+      isa::signal::phase_crossing_hz(points, -std::numbers::pi / 2.0);
   if (context.json) {
     Json sweep = Json::array();
-    for (const isa::sim::FrequencyPoint& p : points)
+    for (const isa::signal::FrequencyPoint& p : points)
       sweep.push_back({{"frequency_hz", p.frequency_hz},
                        {"gain", p.gain},
                        {"gain_db", number_or_null(p.gain_dB())},
@@ -154,7 +154,7 @@ void print_sweep(const Context& context, Json& json, const isa::client::MotionRe
     return;
   }
   std::printf("%14s %10s %12s\n", "frequency [Hz]", "gain [dB]", "phase [deg]");
-  for (const isa::sim::FrequencyPoint& p : points)
+  for (const isa::signal::FrequencyPoint& p : points)
     std::printf("%14.3f %10.2f %12.1f\n", p.frequency_hz, p.gain_dB(),
                 p.phase_rad * 180.0 / std::numbers::pi);
   const auto show = [](const char* what, std::optional<double> hz) {

@@ -58,8 +58,8 @@ StepAnalysis analyse_step(const std::vector<TracePoint>& trace, double target_m)
     t.push_back(p.time_s);
     y.push_back(p.position_m);
   }
-  response.metrics = isa::sim::step_metrics(t, y, response.step_time_s, response.start_m,
-                                            target_m - response.start_m);
+  response.metrics = isa::signal::step_metrics(t, y, response.step_time_s, response.start_m,
+                                               target_m - response.start_m);
   return {response, {}};
 }
 

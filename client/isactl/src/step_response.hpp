@@ -1,5 +1,5 @@
 // The step metrics of a move or step, from the telemetry isactl watched while it ran
-// (isa::sim::step_metrics: 10-90 % rise, 2 % settling, overshoot).
+// (isa::signal::step_metrics: 10-90 % rise, 2 % settling, overshoot).
 //
 // Where the step starts: at the last sample before the demand leaves its starting value by
 // more than 1 um (the service starts a motion at a time of its own; the demand shows when).
@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "isa/sim/metrics.hpp"
+#include "isa/signal/step_metrics.hpp"
 
 namespace isactl {
 
@@ -32,7 +32,7 @@ struct StepResponse {
   double step_time_s = 0.0;       // on the trace's time base
   double final_error_m = 0.0;     // last position - target
   double missing_fraction = 0.0;  // samples lost from the step's start to the end [0, 1]
-  isa::sim::StepMetrics metrics;
+  isa::signal::StepMetrics metrics;
 };
 
 struct StepAnalysis {

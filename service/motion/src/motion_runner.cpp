@@ -203,7 +203,7 @@ void MotionRunner::enter_sweep_stage(int stage, std::int64_t start_ns) {
 }
 
 void MotionRunner::finish_sweep_stage() {
-  const FrequencyResponseFit::Result r = fit_.result();
+  const signal::FrequencyResponseFit::Result r = fit_.result();
   double phase = r.phase_rad;
   if (point_count_ > 0) {
     const double previous = points_[point_count_ - 1].phase_rad;

@@ -16,6 +16,7 @@
 #include "isa/control/state_estimator.hpp"
 #include "isa/control/trajectory_generator.hpp"
 #include "isa/plant/simulated_plant.hpp"
+#include "isa/signal/frequency_response_fit.hpp"
 
 namespace isa::sim {
 namespace {
@@ -307,13 +308,17 @@ RunResult run_scenario(const Scenario& scenario, bool keep_trace) {
   sum.unstable =
       diverged || !std::isfinite(sum.final_peak_to_peak_m) || (sum.step && is_unstable(*sum.step));
 
+  // Gain and phase of position / demand over [from, to): the one sine fitter (the service's
+  // SWEEP uses it too), fed the logged window.
   const auto fit = [&](double f, double from, double to) {
-    const Sinusoid y = fit_sinusoid(t_log, y_log, f, from, to);
-    const Sinusoid r = fit_sinusoid(t_log, r_log, f, from, to);
-    double phase = y.phase_rad - r.phase_rad;
-    while (phase > std::numbers::pi) phase -= 2.0 * std::numbers::pi;
-    while (phase <= -std::numbers::pi) phase += 2.0 * std::numbers::pi;
-    return FrequencyPoint{f, y.amplitude / r.amplitude, phase};
+    signal::FrequencyResponseFit fitter;
+    fitter.reset(2.0 * std::numbers::pi * f, y0);
+    for (std::size_t i = 0; i < t_log.size(); ++i) {
+      if (t_log[i] >= from && t_log[i] < to) fitter.add(t_log[i], r_log[i], y_log[i]);
+    }
+    const signal::FrequencyResponseFit::Result h = fitter.result();
+    if (!h.valid) throw std::invalid_argument("run_scenario: too few samples to fit a sine");
+    return FrequencyPoint{f, h.gain, h.phase_rad};
   };
   if (!diverged && d.kind == DemandKind::kSine) {
     // Whole cycles after settling: the second half of the run, rounded to cycles.

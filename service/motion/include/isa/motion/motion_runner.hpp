@@ -13,12 +13,12 @@
 //           continuous; the derivatives are analytic. Duration 0: until stopped.
 //  SWEEP    a stepped sine at frequency_count log-spaced frequencies: faded in at the first,
 //           then at each frequency settle_cycles periods discarded and measure_cycles periods
-//           fitted (frequency_response.hpp) against the measured position the caller passes
-//           (the DemandPipeline's caller passes the state estimate: 10 kHz, where the encoder
-//           is held at 1 kHz); every frequency lasts whole periods, so each change happens at
-//           a zero crossing of the sine and the position demand is continuous (the velocity
-//           steps with the frequency); faded out at the last. Phases are unwrapped along
-//           the sweep (each within pi of the previous one).
+//           fitted (isa/signal/frequency_response_fit.hpp) against the measured position
+//           the caller passes (the DemandPipeline's caller passes the state estimate: 10 kHz,
+//           where the encoder is held at 1 kHz); every frequency lasts whole periods, so
+//           each change happens at a zero crossing of the sine and the position demand is
+//           continuous (the velocity steps with the frequency); faded out at the last.
+//           Phases are unwrapped along the sweep (each within pi of the previous one).
 //  STOP     brakes from the current demand to rest (BrakeProfile, stopping.hpp: the
 //           command's max_acceleration_m_s2 as deceleration, 0: configured; the generator's
 //           jerk limit), without reversing; a brake that would run past a soft limit is made
@@ -43,11 +43,11 @@
 #include "isa/control/demand.hpp"
 #include "isa/control/nominal_model.hpp"
 #include "isa/control/trajectory_generator.hpp"
-#include "isa/motion/frequency_response.hpp"
 #include "isa/motion/motion_spec.hpp"
 #include "isa/motion/sine_profile.hpp"
 #include "isa/motion/stopping.hpp"
 #include "isa/plant/sensor_frame.hpp"
+#include "isa/signal/frequency_response_fit.hpp"
 
 namespace isa::motion {
 
@@ -162,7 +162,7 @@ class MotionRunner {
 
   // Sweep: stage -1 fades in, 0..count-1 are the frequencies, count fades out.
   int stage_ = 0;
-  FrequencyResponseFit fit_;
+  signal::FrequencyResponseFit fit_;
   std::array<SweepPoint, kMaxSweepPoints> points_{};
   std::size_t point_count_ = 0;
 
