@@ -1,9 +1,7 @@
-# The ISA plant model: parameters (and the strict YAML loading shared by every configuration
-# file), valve, lands, chambers, friction, load, sensors, and the simulated backend.
+# The ISA plant model: parameters (loaded through isa::config), valve, lands, chambers,
+# friction, load, sensors, and the simulated backend.
 isa_add_library(plant
   SOURCES
-    src/field_visitor.cpp
-    src/yaml_loader.cpp
     src/parameters.cpp
     src/parameter_file.cpp
     src/spool_land.cpp
@@ -13,7 +11,7 @@ isa_add_library(plant
     src/transport_delay.cpp
     src/sensor_model.cpp
     src/simulated_plant.cpp
-  LINK Eigen3::Eigen yaml-cpp)
+  LINK Eigen3::Eigen isa::config)
 target_compile_definitions(isa_plant PRIVATE
   ISA_INSTALL_DATADIR="${ISA_INSTALL_DATADIR}"
   ISA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -21,7 +21,7 @@ domain=42
 export CYCLONEDDS_URI="file://$root/idl/config/cyclonedds-loopback.xml"
 sed -e "s|domain_id: 0|domain_id: $domain|" \
     -e "s|plant_parameters: default|plant_parameters: $root/plant/config/isa-plant.yaml|" \
-    "$root/service/config/isa-service.yaml" >"$out/isa-service.yaml"
+    "$root/service/service_config/isa-service.yaml" >"$out/isa-service.yaml"
 
 pids=()
 cleanup() {

@@ -1,3 +1,6 @@
-# The isa-service configuration file: types, strict YAML loading; the sample isa-service.yaml.
-isa_add_library(service_config SOURCES src/service_config.cpp LINK isa::control isa::plant)
-install(FILES isa-service.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/isa-service)
+# isa::config: the strict loading every configuration file shares (the plant's parameter
+# file, isa-service.yaml, isa-sim's scenarios). A parameter set describes its fields once
+# through a FieldVisitor (numbers and integers with their ranges, flags, texts, words);
+# the YAML loader and the range validator are visitors; ConfigError names the key, the value
+# and what is allowed. yaml-cpp is public: the loader's header takes a YAML::Node.
+isa_add_library(config SOURCES src/field_visitor.cpp src/yaml_loader.cpp LINK yaml-cpp)

@@ -12,7 +12,7 @@ namespace isa::daemon::testing {
 // The sample configuration's text with `pattern` replaced by `replacement` (none: as it is).
 inline std::string sample_config_text(const std::string& pattern = {},
                                       const std::string& replacement = {}) {
-  std::ifstream in(std::string(ISA_SOURCE_DIR) + "/service/config/isa-service.yaml");
+  std::ifstream in(std::string(ISA_SOURCE_DIR) + "/service/service_config/isa-service.yaml");
   std::stringstream text;
   text << in.rdbuf();
   std::string yaml = text.str();

@@ -15,7 +15,7 @@
 namespace isa::service {
 namespace {
 
-const std::string kConfigDir = ISA_SOURCE_DIR "/service/config";
+const std::string kConfigDir = ISA_SOURCE_DIR "/service/service_config";
 const std::string kSamplePath = kConfigDir + "/isa-service.yaml";
 
 std::string sample_text() {

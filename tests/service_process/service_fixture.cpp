@@ -301,7 +301,7 @@ void ServiceProcess::SetUp() {
   domain_ = hold_private_domain(name);
   std::printf("domain %d, actuator id %u\n", domain_, kActuatorId);
   std::string yaml =
-      read_text_file(std::string(ISA_SOURCE_DIR) + "/service/config/isa-service.yaml");
+      read_text_file(std::string(ISA_SOURCE_DIR) + "/service/service_config/isa-service.yaml");
   ASSERT_FALSE(yaml.empty());
   yaml =
       std::regex_replace(yaml, std::regex("domain_id: 0"), "domain_id: " + std::to_string(domain_));

@@ -23,7 +23,7 @@ using service::FaultSet;
 constexpr double kDt = 100e-6;
 constexpr double kPosition_m = 0.05;
 
-// The sample limits of service/config/isa-service.yaml (the struct's defaults).
+// The sample limits of service/service_config/isa-service.yaml (the struct's defaults).
 service::Supervision limits() {
   return service::Supervision{};
 }

@@ -30,7 +30,7 @@ struct Running {
   std::uint64_t epoch = 0;
 
   Running() {
-    std::ifstream in(ISA_SOURCE_DIR "/service/config/isa-service.yaml");
+    std::ifstream in(ISA_SOURCE_DIR "/service/service_config/isa-service.yaml");
     std::stringstream text;
     text << in.rdbuf();
     const std::string yaml =

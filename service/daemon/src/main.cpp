@@ -29,7 +29,7 @@ std::string default_config_path() {
   const std::filesystem::path installed =
       std::filesystem::path(ISA_INSTALL_DATADIR) / "isa-service.yaml";
   if (std::filesystem::exists(installed)) return installed.string();
-  return std::string(ISA_SOURCE_DIR) + "/service/config/isa-service.yaml";
+  return std::string(ISA_SOURCE_DIR) + "/service/service_config/isa-service.yaml";
 }
 
 // Loads and validates; prints every problem and returns false on error.

@@ -1,4 +1,4 @@
-// The isa-service configuration file (see service/config/isa-service.yaml): the DDS domain,
+// The isa-service configuration file (see service/service_config/isa-service.yaml): the DDS domain,
 // the real-time options and the actuators this service hosts, each with its backend, plant
 // parameter file, initial tuning, soft stroke limits, supervision limits and safe state.
 //

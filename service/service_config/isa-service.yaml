@@ -1,6 +1,6 @@
 # isa-service configuration. All SI. Every key is required; unknown keys are errors; every
 # problem is reported at once, naming the key, the value and what is allowed.
-# Loaded by isa::service::load_service_config (service/config/include/isa/service/
+# Loaded by isa::service::load_service_config (service/service_config/include/isa/service/
 # service_config.hpp), which documents each field and its range.
 
 dds:
