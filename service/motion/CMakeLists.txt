@@ -4,7 +4,8 @@ isa_add_library(motion
     src/motion_spec.cpp
     src/setpoint_interpolator.cpp
     src/sine_profile.cpp
+    src/soft_limits.cpp
     src/stopping.cpp
     src/motion_runner.cpp
     src/demand_pipeline.cpp
-  LINK isa::control isa::plant isa::signal)
+  LINK isa::config isa::control isa::plant isa::signal)

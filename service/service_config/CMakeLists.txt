@@ -1,3 +1,4 @@
 # The isa-service configuration file: types, strict YAML loading; the sample isa-service.yaml.
-isa_add_library(service_config SOURCES src/service_config.cpp LINK isa::config isa::control isa::plant)
+isa_add_library(service_config SOURCES src/service_config.cpp
+                LINK isa::config isa::control isa::plant isa::motion isa::rt isa::supervision)
 install(FILES isa-service.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/isa-service)

@@ -55,14 +55,14 @@ TEST(ServiceConfig, SampleFileLoads) {
   EXPECT_EQ(c.dds.domain_id, 0);
   EXPECT_EQ(c.rt.period_s, 100e-6);
   EXPECT_EQ(c.rt.telemetry_decimation, 10);
-  EXPECT_EQ(c.rt.late_policy, LatePolicy::kCatchUp);
+  EXPECT_EQ(c.rt.late_policy, rt::LatePolicy::kCatchUp);
   EXPECT_EQ(c.rt.max_stall_s, 0.01);
   ASSERT_EQ(c.actuators.size(), 1u);
   const ActuatorConfig& a = c.actuators[0];
   EXPECT_EQ(a.id, 1u);
   EXPECT_EQ(a.name, "rig");
   EXPECT_EQ(a.backend, BackendKind::kSimulated);
-  EXPECT_EQ(a.safe_state, SafeState::kHold);
+  EXPECT_EQ(a.safe_state, supervision::SafeState::kHold);
   EXPECT_EQ(a.tuning.controller, control::ControllerKind::kSlidingMode);
   EXPECT_EQ(a.tuning.demand_source, control::DemandSource::kConstrainedTrajectory);
   EXPECT_NEAR(a.tuning.smc.lambda_rad_s, 2.0 * M_PI * 45.0, 1e-9);
@@ -306,7 +306,8 @@ TEST(ServiceConfig, UnknownKeyListsEveryKeyOfItsSection) {
 }
 
 TEST(ServiceConfig, SupervisionFieldsLoadAndAreRangeChecked) {
-  const Supervision& s = load_service_config(kSamplePath).actuators.at(0).supervision;
+  const supervision::SupervisionLimits& s =
+      load_service_config(kSamplePath).actuators.at(0).supervision;
   EXPECT_EQ(s.sensor_implausible_time_s, 0.01);
   EXPECT_EQ(s.sensor_stuck_time_s, 0.05);
   EXPECT_EQ(s.sensor_stuck_excitation_fraction, 0.1);

@@ -24,8 +24,8 @@ constexpr double kDt = 100e-6;
 constexpr double kPosition_m = 0.05;
 
 // The sample limits of service/service_config/isa-service.yaml (the struct's defaults).
-service::Supervision limits() {
-  return service::Supervision{};
+SupervisionLimits limits() {
+  return SupervisionLimits{};
 }
 
 // A healthy actuator holding still: every analogue channel dithers by a quantum (seeded), the
@@ -78,7 +78,7 @@ class Scene {
   std::mt19937 rng_{42};
 };
 
-FaultMonitor monitor(const service::Supervision& l = limits()) {
+FaultMonitor monitor(const SupervisionLimits& l = limits()) {
   return FaultMonitor(l, plant::default_plant_params(), kDt);
 }
 
@@ -93,7 +93,7 @@ TEST(FaultMonitor, HealthyActuatorHasNoFaultFor10s) {
 
 // A check whose cause starts at cycle 1: trips on cycle `expected` with exactly `fault`, and
 // clears within `cycles_to_clear` once the cause goes.
-void expect_trips_at(Scene& scene, const service::Supervision& l, int expected, Fault fault,
+void expect_trips_at(Scene& scene, const SupervisionLimits& l, int expected, Fault fault,
                      int cycles_to_clear = 1) {
   FaultMonitor m = monitor(l);
   FaultSet faults = 0;
@@ -224,7 +224,7 @@ TEST(FaultMonitor, StuckReadingWhileTheValveMovesAfterItsTime) {
 }
 
 TEST(FaultMonitor, EncoderStaleAfterItsTime) {
-  service::Supervision l = limits();
+  SupervisionLimits l = limits();
   const auto no_new_sample = [](Scene& s, int i) {
     if (i >= 10) s.frame.position_sample_count = 1;  // the sample of cycle 10, then none
   };
@@ -268,7 +268,7 @@ TEST(FaultMonitor, ResetForgetsTheFirstFaultAndTheTimers) {
 }
 
 TEST(FaultMonitor, BadLimitsAreRejectedNamingTheField) {
-  service::Supervision l = limits();
+  SupervisionLimits l = limits();
   l.sensor_stuck_time_s = -1.0;
   try {
     monitor(l);

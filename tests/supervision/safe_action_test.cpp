@@ -13,7 +13,6 @@ namespace {
 
 using service::bit;
 using service::Fault;
-using service::SafeState;
 
 // Each fault class and whether a position loop can still hold through it.
 struct FaultCase {
@@ -47,7 +46,7 @@ TEST(SafeAction, EverySafeStateForEveryFaultClass) {
 }
 
 TEST(SafeAction, RetractCommandRetractsThePlant) {
-  service::Supervision limits;
+  SupervisionLimits limits;
   limits.retract_spool_fraction = 0.05;
   const plant::PlantParams params = plant::default_plant_params();
   const double command = retract_spool_command_m(limits, params.valve);

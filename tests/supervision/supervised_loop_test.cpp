@@ -50,7 +50,7 @@ class SupervisedLoop {
         smc_(model_, tuning),
         shaper_(model_, control::DemandShaper::Params{},
                 control::DemandSource::kConstrainedTrajectory),
-        monitor_(service::Supervision{}, params, plant_.control_period_s()) {
+        monitor_(SupervisionLimits{}, params, plant_.control_period_s()) {
     shaper_.reset(plant_.sensor_frame().piston_position_m);
   }
 

@@ -54,7 +54,7 @@ void ActuatorSupervisor::apply(const service::Transition& t, const std::string& 
   watchdog_armed_ = false;
   transition_detail_ = t.reason == service::Reason::kStopComplete ? stop_detail_ : detail;
   if (t.to == service::State::kStopping) stop_detail_ = detail;
-  const service::Supervision& s = actuator_.config().supervision;
+  const supervision::SupervisionLimits& s = actuator_.config().supervision;
   const double decel = t.event == service::Event::kQuickStop ? s.quick_stop_deceleration_m_s2
                                                              : s.stop_deceleration_m_s2;
   stop_deceleration_m_s2_ = decel;
@@ -218,7 +218,7 @@ std::optional<std::string> ActuatorSupervisor::on_setpoint(const isa_v2_Setpoint
 }
 
 std::optional<std::string> ActuatorSupervisor::check_setpoint(const isa_v2_Setpoint& sp) {
-  const service::SoftLimits& limits = actuator_.config().soft_limits;
+  const motion::SoftLimits& limits = actuator_.config().soft_limits;
   if (!std::isfinite(sp.position_m) || sp.position_m < limits.min_position_m ||
       sp.position_m > limits.max_position_m) {
     return config::out_of_range("position_m", sp.position_m,

@@ -41,14 +41,10 @@ constexpr std::int64_t kShutdownStop_ns = 2'000'000'000;
 // count a stall that would cost the plant a full encoder period.
 constexpr std::int64_t kStallThreshold_ns = 1'000'000;
 
-rt::LatePolicy to_rt(service::LatePolicy policy) {
-  return policy == service::LatePolicy::kSkip ? rt::LatePolicy::kSkip : rt::LatePolicy::kCatchUp;
-}
-
 rt::LoopConfig loop_config(const service::RtOptions& rt) {
   rt::LoopConfig config;
   config.period_ns = std::llround(rt.period_s * 1e9);
-  config.late_policy = to_rt(rt.late_policy);
+  config.late_policy = rt.late_policy;
   // catch_up promises exact plant time: run up to 20 ms of missed periods back to back (a
   // stall on a loaded, non-RT machine), so the controller is not held open-loop for them.
   config.max_catch_up_cycles =

@@ -28,11 +28,12 @@ void section(FieldVisitor& v, std::string_view name, auto&& body) {
 
 constexpr std::array<Word<BackendKind>, 2> kBackendWords{
     {{"simulated", BackendKind::kSimulated}, {"hardware", BackendKind::kHardware}}};
+using supervision::SafeState;
 constexpr std::array<Word<SafeState>, 3> kSafeStateWords{{{"hold", SafeState::kHold},
                                                           {"valve_null", SafeState::kNull},
                                                           {"retract", SafeState::kRetract}}};
-constexpr std::array<Word<LatePolicy>, 2> kLatePolicyWords{
-    {{"catch_up", LatePolicy::kCatchUp}, {"skip", LatePolicy::kSkip}}};
+constexpr std::array<Word<rt::LatePolicy>, 2> kLatePolicyWords{
+    {{"catch_up", rt::LatePolicy::kCatchUp}, {"skip", rt::LatePolicy::kSkip}}};
 constexpr std::array<Word<control::ControllerKind>, 2> kControllerWords{
     {{"sliding_mode", control::ControllerKind::kSlidingMode},
      {"linear", control::ControllerKind::kLinear}}};
@@ -145,7 +146,7 @@ ActuatorConfig load_actuator(const YAML::Node& node, std::size_t index, double p
   }
 
   // Cross-field rules.
-  const SoftLimits& l = a.soft_limits;
+  const motion::SoftLimits& l = a.soft_limits;
   if (!(l.min_position_m < l.max_position_m)) {
     problems.add(where + "soft_limits.min_position_m = " + format_number(l.min_position_m) +
                  " must be below " + where +
@@ -205,27 +206,6 @@ void RtOptions::describe(FieldVisitor& v) {
   v.integer("max_consecutive_late_cycles", max_consecutive_late_cycles, {0.0, 1e6});
   v.word("late_policy", kLatePolicyWords, late_policy);
   v.number("max_stall_s", max_stall_s, {1e-3, 1.0});
-}
-
-void SoftLimits::describe(FieldVisitor& v) {
-  v.number("min_position_m", min_position_m, {0.0, 10.0});
-  v.number("max_position_m", max_position_m, {0.0, 10.0});
-}
-
-void Supervision::describe(FieldVisitor& v) {
-  v.number("setpoint_timeout_s", setpoint_timeout_s, {1e-3, 10.0});
-  v.number("following_error_limit_m", following_error_limit_m, {1e-5, 1.0});
-  v.number("following_error_time_s", following_error_time_s, {0.0, 10.0});
-  v.number("min_supply_pressure_Pa", min_supply_pressure_Pa, {0.0, 1e8});
-  v.number("supply_pressure_loss_time_s", supply_pressure_loss_time_s, {0.0, 10.0});
-  v.number("stop_deceleration_m_s2", stop_deceleration_m_s2, {1e-3, 1e4});
-  v.number("quick_stop_deceleration_m_s2", quick_stop_deceleration_m_s2, {1e-3, 1e4});
-  v.number("retract_spool_fraction", retract_spool_fraction, {0.0, 1.0});
-  v.number("sensor_implausible_time_s", sensor_implausible_time_s, {0.0, 10.0});
-  v.number("sensor_stuck_time_s", sensor_stuck_time_s, {0.0, 10.0});
-  v.number("sensor_stuck_excitation_fraction", sensor_stuck_excitation_fraction, {1e-3, 2.0});
-  v.number("position_stale_time_s", position_stale_time_s, {0.0, 10.0});
-  v.number("hard_stroke_margin_m", hard_stroke_margin_m, {0.0, 0.1});
 }
 
 namespace {

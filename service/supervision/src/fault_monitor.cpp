@@ -26,7 +26,7 @@ constexpr double kIdealRangeWidening = 0.25;
 // A channel's settings: the sensor's range [min, max] widened by `widening`, the limits'
 // times and excitation, and its stuck rule.
 ChannelSettings channel(double min, double max, double widening, StuckRule rule,
-                        const service::Supervision& limits, double spool_range_m) {
+                        const SupervisionLimits& limits, double spool_range_m) {
   return {.plausible_min = min - widening,
           .plausible_max = max + widening,
           .implausible_time_s = limits.sensor_implausible_time_s,
@@ -38,14 +38,14 @@ ChannelSettings channel(double min, double max, double widening, StuckRule rule,
 // An analogue channel: its range widened by half a quantum (the reading is rounded to it) or,
 // for an ideal sensor, by kIdealRangeWidening of the span.
 ChannelSettings analogue(const plant::AnalogChannelParams& c, bool ideal, StuckRule rule,
-                         const service::Supervision& limits, double spool_range_m) {
+                         const SupervisionLimits& limits, double spool_range_m) {
   const double span = c.max - c.min;
   const double widening =
       ideal ? kIdealRangeWidening * span : 0.5 * span / (std::ldexp(1.0, c.bits) - 1.0);
   return channel(c.min, c.max, widening, rule, limits, spool_range_m);
 }
 
-std::array<ChannelCheck, kChannelCount> make_checks(const service::Supervision& l,
+std::array<ChannelCheck, kChannelCount> make_checks(const SupervisionLimits& l,
                                                     const plant::PlantParams& plant) {
   const plant::SensorParams& s = plant.sensors;
   const double range_m = plant.valve.spool_range_m;
@@ -62,8 +62,8 @@ std::array<ChannelCheck, kChannelCount> make_checks(const service::Supervision& 
           ChannelCheck(analogue(s.pressure, s.ideal, StuckRule::kValveMoved, l, range_m))};
 }
 
-const service::Supervision& validated(const service::Supervision& limits, double period_s,
-                                      const plant::PlantParams& plant) {
+const SupervisionLimits& validated(const SupervisionLimits& limits, double period_s,
+                                   const plant::PlantParams& plant) {
   config::validate_fields(limits, "supervision");
   if (!(period_s > 0.0) || !std::isfinite(period_s)) {
     throw config::ConfigError(
@@ -117,7 +117,7 @@ Fault channel_fault(Channel channel) {
   }
 }
 
-FaultMonitor::FaultMonitor(const service::Supervision& limits, const plant::PlantParams& plant,
+FaultMonitor::FaultMonitor(const SupervisionLimits& limits, const plant::PlantParams& plant,
                            double period_s)
     : limits_(validated(limits, period_s, plant)),
       period_s_(period_s),

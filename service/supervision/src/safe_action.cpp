@@ -2,20 +2,20 @@
 
 namespace isa::supervision {
 
-SafeAction safe_action(service::SafeState configured, service::FaultSet faults) {
+SafeAction safe_action(SafeState configured, service::FaultSet faults) {
   switch (configured) {
-    case service::SafeState::kHold:
+    case SafeState::kHold:
       return (faults & kLoopUnusableFaults) != 0 ? SafeAction::kNullSpool
                                                  : SafeAction::kHoldPosition;
-    case service::SafeState::kRetract:
+    case SafeState::kRetract:
       return SafeAction::kRetract;
-    case service::SafeState::kNull:
+    case SafeState::kNull:
       break;
   }
   return SafeAction::kNullSpool;
 }
 
-double retract_spool_command_m(const service::Supervision& limits,
+double retract_spool_command_m(const SupervisionLimits& limits,
                                const plant::ServovalveParams& valve) {
   return -limits.retract_spool_fraction * valve.spool_range_m;
 }

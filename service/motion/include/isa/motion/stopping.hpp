@@ -1,4 +1,4 @@
-// Braking to rest, and the stroke range demands are kept in.
+// Braking to rest (the stroke range demands are kept in: soft_limits.hpp).
 //
 // BrakeProfile: the shortest jerk-limited brake from a demand (x0, v0, a0): the jerk at +/-J
 // takes the acceleration to the peak deceleration -sgn(v0) A_p (A_p <= D), holds it, and
@@ -21,17 +21,9 @@
 #include <array>
 
 #include "isa/control/demand.hpp"
+#include "isa/motion/soft_limits.hpp"
 
 namespace isa::motion {
-
-// Soft stroke limits: every demand is clamped to them. Positions from the retracted stop.
-struct SoftLimits {
-  double min_position_m = 0.005;
-  double max_position_m = 0.095;
-  double clamp(double position_m) const {
-    return std::clamp(position_m, min_position_m, max_position_m);
-  }
-};
 
 class BrakeProfile {
  public:

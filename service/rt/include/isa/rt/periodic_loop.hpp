@@ -41,7 +41,12 @@
 
 namespace isa::rt {
 
-enum class LatePolicy : std::uint8_t { kSkip = 0, kCatchUp = 1 };
+// What a late wake-up does (the configuration file's rt.late_policy: "skip", "catch_up"):
+// the one enum of the project; the numbers are not on the wire.
+enum class LatePolicy : std::uint8_t {
+  kSkip = 0,     // one longer step: the controller sees the real period
+  kCatchUp = 1,  // the missed cycles back to back (up to max_catch_up_cycles)
+};
 
 struct LoopConfig {
   std::int64_t period_ns = 100'000;  // 10 kHz

@@ -1,6 +1,9 @@
-// The isa-service configuration file (see service/service_config/isa-service.yaml): the DDS domain,
-// the real-time options and the actuators this service hosts, each with its backend, plant
-// parameter file, initial tuning, soft stroke limits, supervision limits and safe state.
+// The isa-service configuration file (see service/service_config/isa-service.yaml): the DDS
+// domain, the real-time options and the actuators this service hosts, each with its backend,
+// plant parameter file, initial tuning, soft stroke limits, supervision limits and safe
+// state. Each block's type lives with the code that uses it (motion::SoftLimits,
+// supervision::SupervisionLimits and SafeState, rt::LatePolicy) and describes its own fields;
+// this file adds the words the file spells enumerations with and the cross-field rules.
 //
 // Loading is strict, like the plant parameter file: every field is required, numbers must be
 // finite and inside their range, names must be one of the listed words, unknown keys (typos)
@@ -20,7 +23,11 @@
 #include "isa/control/demand_shaper.hpp"
 #include "isa/control/linear_controller.hpp"
 #include "isa/control/smc_tuning.hpp"
+#include "isa/motion/soft_limits.hpp"
 #include "isa/plant/parameters.hpp"
+#include "isa/rt/periodic_loop.hpp"
+#include "isa/supervision/safe_action.hpp"
+#include "isa/supervision/supervision_limits.hpp"
 
 namespace isa::service {
 
@@ -28,21 +35,6 @@ namespace isa::service {
 enum class BackendKind : int {
   kSimulated = 0,  // "simulated": the plant model of plant/
   kHardware = 1,   // "hardware": the link to a real ISA
-};
-
-// What the valve does in FAULT.
-enum class SafeState : int {
-  kHold = 0,     // "hold": loop closed on the position at the fault; where the fault makes the
-                 // loop unusable (a sensor, the estimator, the controller) it falls back to null
-  kNull = 1,     // "valve_null": spool at null, the piston locked by the closed valve (not
-                 // spelt "null": YAML reads a bare null as "no value")
-  kRetract = 2,  // "retract": a small fixed spool opening that retracts the piston to its stop
-};
-
-// Late wake-ups of the RT loop: what the simulated plant's time does.
-enum class LatePolicy : int {
-  kCatchUp = 0,  // "catch_up": run the missed cycles back to back (plant time stays exact)
-  kSkip = 1,     // "skip": one longer step (the controller sees the real period)
 };
 
 struct DdsOptions {
@@ -66,41 +58,9 @@ struct RtOptions {
   // simulated plant waits, so there a stall is only counted. Keep it at or below the device's
   // own command watchdog (not in the reference material: 10 ms is ten of its 1 kHz frames).
   double max_stall_s = 0.01;
-  LatePolicy late_policy = LatePolicy::kCatchUp;
-
-  void describe(config::FieldVisitor& visitor);
-};
-
-// Soft stroke limits: setpoints and motion targets outside them are rejected, the demand is
-// clamped to them. Positions from the retracted end stop.
-struct SoftLimits {
-  double min_position_m = 0.005;
-  double max_position_m = 0.095;
-
-  void describe(config::FieldVisitor& visitor);
-};
-
-struct Supervision {
-  double setpoint_timeout_s = 0.05;            // ACTIVE with no setpoint for this long: stop
-  double following_error_limit_m = 0.005;      // |demand - position| beyond this ...
-  double following_error_time_s = 0.05;        // ... for this long: following_error fault
-  double min_supply_pressure_Pa = 50e5;        // supply below this ...
-  double supply_pressure_loss_time_s = 0.02;   // ... for this long: supply_pressure_loss
-  double stop_deceleration_m_s2 = 2.0;         // HOLD command and setpoint timeout
-  double quick_stop_deceleration_m_s2 = 20.0;  // QUICK_STOP command
-  double retract_spool_fraction = 0.05;        // retract safe state: spool opening / range
-  // Sensor checks (isa/supervision/fault_monitor.hpp says how each behaves):
-  double sensor_implausible_time_s = 0.01;  // a reading beyond its sensor's range this long
-                                            // (0: at once): that channel's sensor fault
-  double sensor_stuck_time_s = 0.05;        // a reading bit-identical this long while the
-                                            // valve is driven (0: off): sensor fault
-  // "Driven": the spool command has moved by this fraction of the spool range since the
-  // reading last changed, with the supply pressure up. 0.1 (60 um) takes the command at least
-  // 10 um past the lands' 20 um leakage breakpoint on one side.
-  double sensor_stuck_excitation_fraction = 0.1;
-  double position_stale_time_s = 0.005;  // no new encoder sample this long (0: off); at least
-                                         // two encoder periods
-  double hard_stroke_margin_m = 0.002;   // estimate this far outside [0, stroke]: fault
+  // Late wake-ups: "catch_up" runs the missed cycles back to back (plant time stays exact),
+  // "skip" makes one longer step (the controller sees the real period).
+  rt::LatePolicy late_policy = rt::LatePolicy::kCatchUp;
 
   void describe(config::FieldVisitor& visitor);
 };
@@ -126,9 +86,9 @@ struct ActuatorConfig {
   std::string plant_parameter_file;
   plant::PlantParams plant;  // loaded (and validated) from plant_parameter_file
   InitialTuning tuning;
-  SoftLimits soft_limits;
-  Supervision supervision;
-  SafeState safe_state = SafeState::kHold;
+  motion::SoftLimits soft_limits;
+  supervision::SupervisionLimits supervision;
+  supervision::SafeState safe_state = supervision::SafeState::kHold;
 };
 
 struct ServiceConfig {

@@ -2,7 +2,7 @@
 // fault causes are present now. The state machine latches them (fault.hpp); a RESET succeeds
 // only once step() returns no cause. RT-safe except the constructor.
 //
-// Checks, each with its service::Supervision key (0 disables where said):
+// Checks, each with its SupervisionLimits key (0 disables where said):
 //  - following error: |demand - estimate| > following_error_limit_m for following_error_time_s,
 //    only while the loop is closed (the timer restarts while it is open);
 //  - supply pressure loss: the supply reading below min_supply_pressure_Pa for
@@ -38,11 +38,11 @@
 #include "isa/plant/parameters.hpp"
 #include "isa/plant/sensor_frame.hpp"
 #include "isa/service/fault.hpp"
-#include "isa/service/service_config.hpp"
 #include "isa/supervision/channel_check.hpp"
 #include "isa/supervision/oscillation_check.hpp"
 #include "isa/supervision/persistence_timer.hpp"
 #include "isa/supervision/reason_text.hpp"
+#include "isa/supervision/supervision_limits.hpp"
 
 namespace isa::supervision {
 
@@ -67,8 +67,7 @@ class FaultMonitor {
  public:
   // Not RT-safe: throws config::ConfigError if `limits` is out of its ranges or the period
   // is not positive. `plant` gives the stroke, the spool range and the sensor ranges.
-  FaultMonitor(const service::Supervision& limits, const plant::PlantParams& plant,
-               double period_s);
+  FaultMonitor(const SupervisionLimits& limits, const plant::PlantParams& plant, double period_s);
 
   // RT-safe. One control cycle of dt_s: the frame read, the estimate and demand of this
   // cycle, the spool command the controller produced (0 when the loop is open), whether the
@@ -108,7 +107,7 @@ class FaultMonitor {
                     double spool_command_m);
   void describe_channel(Channel channel);
 
-  service::Supervision limits_;
+  SupervisionLimits limits_;
   double period_s_;
   double stroke_m_;
   std::array<ChannelCheck, kChannelCount> checks_;

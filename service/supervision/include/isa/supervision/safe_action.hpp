@@ -1,12 +1,21 @@
-// What the valve does in FAULT: the configured service::SafeState, unless the faults make
-// it impossible. RT-safe.
+// What the valve does in FAULT: the configured SafeState (the actuator's `safe_state` key in
+// isa-service.yaml), unless the faults make it impossible. RT-safe.
 #pragma once
 
 #include "isa/plant/parameters.hpp"
 #include "isa/service/fault.hpp"
-#include "isa/service/service_config.hpp"
+#include "isa/supervision/supervision_limits.hpp"
 
 namespace isa::supervision {
+
+// What the valve does in FAULT.
+enum class SafeState : int {
+  kHold = 0,     // "hold": loop closed on the position at the fault; where the fault makes the
+                 // loop unusable (a sensor, the estimator, the controller) it falls back to null
+  kNull = 1,     // "valve_null": spool at null, the piston locked by the closed valve (not
+                 // spelt "null": YAML reads a bare null as "no value")
+  kRetract = 2,  // "retract": a small fixed spool opening that retracts the piston to its stop
+};
 
 enum class SafeAction : int {
   kHoldPosition = 0,  // loop closed on the position latched at the fault
@@ -29,11 +38,11 @@ inline constexpr service::FaultSet kLoopUnusableFaults =
 
 // hold -> kHoldPosition, or kNullSpool if `faults` has one of kLoopUnusableFaults; null and
 // retract as configured (retract is open loop: it needs no sensor).
-SafeAction safe_action(service::SafeState configured, service::FaultSet faults);
+SafeAction safe_action(SafeState configured, service::FaultSet faults);
 
 // The retract safe state's spool command: retract_spool_fraction of the spool range, negative
 // (the plant's convention: positive spool opens supply to chamber 1, which extends).
-double retract_spool_command_m(const service::Supervision& limits,
+double retract_spool_command_m(const SupervisionLimits& limits,
                                const plant::ServovalveParams& valve);
 
 }  // namespace isa::supervision
