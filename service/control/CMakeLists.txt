@@ -14,6 +14,6 @@ isa_add_library(control
     src/trajectory_generator.cpp
     src/demand_shaper.cpp
     src/controller_selector.cpp
-  LINK isa::plant)
+  LINK isa::config isa::plant)
 # The wire's value ranges (header-only, no DDS), shared with the clients.
 target_include_directories(isa_control PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/idl/include>)

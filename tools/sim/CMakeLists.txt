@@ -22,7 +22,7 @@ add_library(isa_sim
   src/study/study.cpp)
 add_library(isa::sim ALIAS isa_sim)
 target_include_directories(isa_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(isa_sim PUBLIC isa::control isa::plant isa::signal yaml-cpp Eigen3::Eigen Threads::Threads
+target_link_libraries(isa_sim PUBLIC isa::config isa::control isa::plant isa::signal yaml-cpp Eigen3::Eigen Threads::Threads
   nlohmann_json::nlohmann_json)
 # The source revision of the build (top-level CMakeLists.txt, configure time) for the report.
 target_compile_definitions(isa_sim PRIVATE

@@ -1,17 +1,23 @@
 #include "isa/control/smc_tuning.hpp"
 
+#include <array>
 #include <string>
 
 #include "isa/idl/ranges.hpp"
 
 namespace isa::control {
 
+namespace {
+
+// The configuration files' words for the inversion (isa-service.yaml, isa-sim scenarios).
+constexpr std::array<config::Word<GainInversionKind>, 2> kInversionWords{
+    {{"piecewise", GainInversionKind::kPiecewise}, {"exact", GainInversionKind::kExact}}};
+
+}  // namespace
+
 const char* to_string(GainInversionKind kind) {
-  switch (kind) {
-    case GainInversionKind::kPiecewise:
-      return "piecewise";
-    case GainInversionKind::kExact:
-      return "exact";
+  for (const auto& w : kInversionWords) {
+    if (w.value == kind) return w.word.data();  // the words are literals: terminated
   }
   return nullptr;
 }
@@ -23,6 +29,7 @@ void SmcTuning::describe(config::FieldVisitor& v) {
   v.number("eta_m_s3", eta_m_s3, {r::kSmcEta_m_s3.min, r::kSmcEta_m_s3.max});
   v.number("gain_bound", gain_bound, {r::kSmcGainBound.min, r::kSmcGainBound.max});
   v.number("g_factor", g_factor, {r::kSmcGFactor.min, r::kSmcGFactor.max});
+  v.word("inversion", kInversionWords, inversion);
 }
 
 void SmcTuning::validate() const {

@@ -41,9 +41,6 @@ constexpr std::array<Word<control::DemandSource>, 3> kDemandSourceWords{
     {{"raw", control::DemandSource::kRaw},
      {"linear_filter", control::DemandSource::kLinearFilter},
      {"constrained_trajectory", control::DemandSource::kConstrainedTrajectory}}};
-constexpr std::array<Word<control::GainInversionKind>, 2> kInversionWords{
-    {{"piecewise", control::GainInversionKind::kPiecewise},
-     {"exact", control::GainInversionKind::kExact}}};
 
 constexpr std::size_t kMaxNameLength = 32;  // Status.actuator_name is a string<32>
 
@@ -85,17 +82,7 @@ void describe_actuator(ActuatorConfig& a, int& id, std::string& plant_parameters
   v.word("backend", kBackendWords, a.backend);
   v.text("plant_parameters", plant_parameters);
   v.word("safe_state", kSafeStateWords, a.safe_state);
-  section(v, "tuning", [&] {
-    v.word("controller", kControllerWords, a.tuning.controller);
-    v.word("demand_source", kDemandSourceWords, a.tuning.demand_source);
-    v.number("lambda_max_rad_s", a.tuning.lambda_max_rad_s,
-             {1e-3, idl::ranges::kSmcLambda_rad_s.max});
-    section(v, "smc", [&] {
-      a.tuning.smc.describe(v);
-      v.word("inversion", kInversionWords, a.tuning.smc.inversion);
-    });
-    section(v, "linear", [&] { a.tuning.linear.describe(v); });
-  });
+  section(v, "tuning", [&] { a.tuning.describe(v); });
   section(v, "soft_limits", [&] { a.soft_limits.describe(v); });
   section(v, "supervision", [&] { a.supervision.describe(v); });
 }
@@ -191,6 +178,14 @@ ActuatorConfig load_actuator(const YAML::Node& node, std::size_t index, double p
 }
 
 }  // namespace
+
+void InitialTuning::describe(FieldVisitor& v) {
+  v.word("controller", kControllerWords, controller);
+  v.word("demand_source", kDemandSourceWords, demand_source);
+  v.number("lambda_max_rad_s", lambda_max_rad_s, {1e-3, idl::ranges::kSmcLambda_rad_s.max});
+  section(v, "smc", [&] { smc.describe(v); });
+  section(v, "linear", [&] { linear.describe(v); });
+}
 
 void DdsOptions::describe(FieldVisitor& v) {
   v.integer("domain_id", domain_id, {0.0, 232.0});

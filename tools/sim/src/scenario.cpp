@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 #include <fstream>
+#include <span>
 #include <sstream>
 #include <string_view>
 #include <utility>
@@ -25,28 +26,25 @@ void section(FieldVisitor& v, std::string_view name, auto&& body) {
   v.end_section();
 }
 
-template <typename Enum, std::size_t N>
-using Names = std::array<std::pair<const char*, Enum>, N>;
+using config::Word;
 
-constexpr Names<ControllerChoice, 2> kControllerNames{
+constexpr std::array<Word<ControllerChoice>, 2> kControllerWords{
     {{"smc", ControllerChoice::kSlidingMode}, {"linear", ControllerChoice::kLinear}}};
-constexpr Names<SensorChoice, 2> kSensorNames{
+constexpr std::array<Word<SensorChoice>, 2> kSensorWords{
     {{"ideal", SensorChoice::kIdeal}, {"table4", SensorChoice::kTable4}}};
-constexpr Names<DemandKind, 4> kDemandNames{{{"step", DemandKind::kStep},
-                                             {"ramp", DemandKind::kRamp},
-                                             {"sine", DemandKind::kSine},
-                                             {"stepped_sine", DemandKind::kSteppedSine}}};
-constexpr Names<Shaping, 3> kShapingNames{{{"raw", Shaping::kRaw},
-                                           {"four_pole", Shaping::kFourPole},
-                                           {"trajectory", Shaping::kTrajectory}}};
-constexpr Names<control::GainInversionKind, 2> kInversionNames{
-    {{"piecewise", control::GainInversionKind::kPiecewise},
-     {"exact", control::GainInversionKind::kExact}}};
+constexpr std::array<Word<DemandKind>, 4> kDemandWords{
+    {{"step", DemandKind::kStep},
+     {"ramp", DemandKind::kRamp},
+     {"sine", DemandKind::kSine},
+     {"stepped_sine", DemandKind::kSteppedSine}}};
+constexpr std::array<Word<Shaping>, 3> kShapingWords{{{"raw", Shaping::kRaw},
+                                                      {"four_pole", Shaping::kFourPole},
+                                                      {"trajectory", Shaping::kTrajectory}}};
 
 template <typename Enum, std::size_t N>
-const char* name_of(const Names<Enum, N>& names, Enum value) {
-  for (const auto& [name, v] : names) {
-    if (v == value) return name;
+const char* word_of(const std::array<Word<Enum>, N>& words, Enum value) {
+  for (const auto& w : words) {
+    if (w.value == value) return w.word.data();  // the words are literals: terminated
   }
   return "?";
 }
@@ -69,6 +67,13 @@ class YamlWriter final : public FieldVisitor {
   }
   void flag(std::string_view name, bool& value) override {
     stack_.back()[std::string(name)] = value;
+  }
+  void text(std::string_view name, std::string& value) override {
+    stack_.back()[std::string(name)] = value;
+  }
+  void one_of(std::string_view name, std::size_t& index,
+              std::span<const std::string_view> words) override {
+    stack_.back()[std::string(name)] = std::string(words[index]);
   }
 
  private:
@@ -97,33 +102,6 @@ void merge(YAML::Node merged, const YAML::Node& user, const std::string& path,
   }
 }
 
-// Takes a named choice out of `map` (so the numeric loader does not see it) and parses it.
-template <typename Enum, std::size_t N>
-void take_choice(YAML::Node map, const char* key, const std::string& path,
-                 const Names<Enum, N>& names, Enum& value, const std::string& origin,
-                 std::vector<std::string>& problems) {
-  if (!map.IsDefined() || !map.IsMap() || !map[key].IsDefined()) return;
-  const YAML::Node node = map[key];
-  const std::string full = path.empty() ? key : path + "." + key;
-  std::string allowed;
-  for (const auto& [name, v] : names) allowed += (allowed.empty() ? "" : ", ") + std::string(name);
-  bool found = false;
-  if (node.IsScalar()) {
-    for (const auto& [name, v] : names) {
-      if (node.Scalar() == name) {
-        value = v;
-        found = true;
-      }
-    }
-  }
-  if (!found) {
-    problems.push_back(origin + ": " + full + " = '" +
-                       (node.IsScalar() ? node.Scalar() : std::string("<not a scalar>")) +
-                       "' is not one of: " + allowed);
-  }
-  map.remove(key);
-}
-
 void collect(std::vector<std::string>& problems, auto&& check) {
   try {
     check();
@@ -135,16 +113,16 @@ void collect(std::vector<std::string>& problems, auto&& check) {
 }  // namespace
 
 const char* to_string(ControllerChoice choice) {
-  return name_of(kControllerNames, choice);
+  return word_of(kControllerWords, choice);
 }
 const char* to_string(SensorChoice choice) {
-  return name_of(kSensorNames, choice);
+  return word_of(kSensorWords, choice);
 }
 const char* to_string(DemandKind kind) {
-  return name_of(kDemandNames, kind);
+  return word_of(kDemandWords, kind);
 }
 const char* to_string(Shaping shaping) {
-  return name_of(kShapingNames, shaping);
+  return word_of(kShapingWords, shaping);
 }
 
 void PlantOverrides::describe(FieldVisitor& v) {
@@ -161,6 +139,8 @@ void NominalOverrides::describe(FieldVisitor& v) {
 }
 
 void DemandSpec::describe(FieldVisitor& v) {
+  v.word("kind", kDemandWords, kind);
+  v.word("shaping", kShapingWords, shaping);
   v.number("start_time_s", start_time_s, {0.0, 100.0});
   v.number("amplitude_m", amplitude_m, {-0.1, 0.1});
   v.number("pole_hz", pole_hz, {0.1, 5000.0});
@@ -188,8 +168,10 @@ void Scenario::describe(FieldVisitor& v) {
   v.number("start_position_m", start_position_m, {0.0, 0.1});
   v.number("duration_s", duration_s, {1e-3, 1e3});
   v.integer("csv_decimation", csv_decimation, {1, 100000});
+  v.word("sensors", kSensorWords, sensors);
   section(v, "plant", [&] { plant.describe(v); });
   section(v, "controller", [&] {
+    v.word("kind", kControllerWords, controller);
     section(v, "nominal", [&] { nominal.describe(v); });
     section(v, "smc", [&] { smc.describe(v); });
     section(v, "linear", [&] { linear.describe(v); });
@@ -249,13 +231,8 @@ std::string to_yaml(const Scenario& scenario) {
   Scenario copy = scenario;
   YAML::Node root(YAML::NodeType::Map);
   root["plant_params_file"] = copy.plant_params_file;
-  root["sensors"] = to_string(copy.sensors);
   YamlWriter writer(root);
   copy.describe(writer);
-  root["controller"]["kind"] = to_string(copy.controller);
-  root["controller"]["smc"]["inversion"] = control::to_string(copy.smc.inversion);
-  root["demand"]["kind"] = to_string(copy.demand.kind);
-  root["demand"]["shaping"] = to_string(copy.demand.shaping);
   YAML::Emitter out;
   out << root;
   return std::string(out.c_str()) + "\n";
@@ -273,7 +250,8 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& origin)
   user = YAML::Clone(user);
   Scenario scenario;
   std::vector<std::string> problems;
-  // Named choices and the file name are strings: take them out before the numeric pass.
+  // The file name is the one field outside the description: empty means the default file,
+  // which the loader's texts (never empty) cannot say. Taken out before the described pass.
   if (user["plant_params_file"].IsDefined()) {
     if (user["plant_params_file"].IsScalar()) {
       scenario.plant_params_file = user["plant_params_file"].Scalar();
@@ -282,19 +260,8 @@ Scenario parse_scenario(const std::string& yaml_text, const std::string& origin)
     }
     user.remove("plant_params_file");
   }
-  take_choice(user, "sensors", "", kSensorNames, scenario.sensors, origin, problems);
-  take_choice(user["controller"], "kind", "controller", kControllerNames, scenario.controller,
-              origin, problems);
-  if (user["controller"].IsMap()) {
-    take_choice(user["controller"]["smc"], "inversion", "controller.smc", kInversionNames,
-                scenario.smc.inversion, origin, problems);
-  }
-  take_choice(user["demand"], "kind", "demand", kDemandNames, scenario.demand.kind, origin,
-              problems);
-  take_choice(user["demand"], "shaping", "demand", kShapingNames, scenario.demand.shaping, origin,
-              problems);
-  // Defaults for every numeric key, the file's keys merged on top; the strict loader then
-  // reports unknown keys, wrong types and ranges.
+  // Defaults for every described key, the file's keys merged on top; the strict loader then
+  // reports unknown keys, wrong types, ranges and words that are not listed.
   YAML::Node merged(YAML::NodeType::Map);
   {
     Scenario defaults = scenario;

@@ -38,8 +38,8 @@ struct SmcTuning {
   // (isa/idl/ranges.hpp).
   static constexpr double kMaxLambda_rad_s = idl::ranges::kSmcLambda_rad_s.max;
 
-  // Describes the numeric fields with their ranges (YAML loading and validation share it);
-  // `inversion` is a named choice, loaded by the configuration readers.
+  // Describes every field (the numbers with their ranges, `inversion` as "piecewise" or
+  // "exact"); YAML loading and validation share it.
   void describe(config::FieldVisitor& visitor);
   // Throws config::ConfigError naming each bad field, its value and the allowed range (or
   // values, for `inversion`).

@@ -75,6 +75,8 @@ struct InitialTuning {
   // and Status.tuning_warning says so while such a lambda is in force. 2 pi 50 Hz: lambda
   // 2 pi 150 chatters on the shipped plant (the valve's 200 Hz and its delay).
   double lambda_max_rad_s = 2.0 * 3.14159265358979323846 * 50.0;
+
+  void describe(config::FieldVisitor& visitor);
 };
 
 struct ActuatorConfig {

@@ -1,7 +1,8 @@
 // One closed-loop simulation run: the plant (parameter file plus overrides), the sensor
 // model, the controller with its own nominal model and tuning, the demand and the duration.
-// A scenario describes its numeric fields once through a FieldVisitor (strict YAML loading,
-// validation and the default listing share it); the few named choices (kinds) are strings.
+// A scenario describes its fields once through a FieldVisitor (strict YAML loading,
+// validation and the default listing share it): numbers with their ranges and the named
+// choices (kinds) with their words; only the plant parameter file's name is read apart.
 // Not real-time.
 #pragma once
 
@@ -86,7 +87,7 @@ struct Scenario {
   // Trace columns in the CSV every `csv_decimation` periods (1: every 100 us period).
   int csv_decimation = 1;
 
-  // The numeric fields, with their ranges.
+  // Every field but plant_params_file: numbers with their ranges, choices with their words.
   void describe(config::FieldVisitor& v);
   // Throws config::ConfigError naming every bad field.
   void validate() const;
