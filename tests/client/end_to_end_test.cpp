@@ -48,7 +48,8 @@ class EndToEnd : public ::testing::Test {
   // The sample configuration on our domain, hosting `actuator_id`, without real-time
   // privileges.
   void write_config(const std::string& path, std::uint32_t actuator_id) {
-    std::string yaml = read_text(std::string(ISA_SOURCE_DIR) + "/service/service_config/isa-service.yaml");
+    std::string yaml =
+        read_text(std::string(ISA_SOURCE_DIR) + "/service/service_config/isa-service.yaml");
     ASSERT_FALSE(yaml.empty());
     yaml = std::regex_replace(yaml, std::regex("domain_id: 0"),
                               "domain_id: " + std::to_string(domain_));

@@ -105,7 +105,8 @@ class RecordService : public ::testing::Test {
     idl::test::write_loopback_config(xml);
     setenv("CYCLONEDDS_URI", ("file://" + xml).c_str(), 1);
     domain_ = 161 + (getpid() + 15) % 30;  // record tests: 161..190
-    std::string yaml = read_text(std::string(ISA_SOURCE_DIR) + "/service/service_config/isa-service.yaml");
+    std::string yaml =
+        read_text(std::string(ISA_SOURCE_DIR) + "/service/service_config/isa-service.yaml");
     ASSERT_FALSE(yaml.empty());
     yaml = std::regex_replace(yaml, std::regex("domain_id: 0"),
                               "domain_id: " + std::to_string(domain_));
