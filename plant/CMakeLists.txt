@@ -1,10 +1,7 @@
-# The ISA plant model: parameters (and the strict YAML loading shared by every configuration
-# file), valve, lands, chambers, friction, load, sensors, the simulated backend and the
-# fault-injecting test backend.
+# The ISA plant model: parameters (loaded through isa::config), valve, lands, chambers,
+# friction, load, sensors, the simulated backend and the fault-injecting test backend.
 isa_add_library(plant
   SOURCES
-    src/field_visitor.cpp
-    src/yaml_loader.cpp
     src/parameters.cpp
     src/parameter_file.cpp
     src/spool_land.cpp
@@ -15,7 +12,7 @@ isa_add_library(plant
     src/sensor_model.cpp
     src/simulated_plant.cpp
     src/fault_injecting_backend.cpp
-  LINK Eigen3::Eigen yaml-cpp)
+  LINK Eigen3::Eigen isa::config)
 target_compile_definitions(isa_plant PRIVATE
   ISA_INSTALL_DATADIR="${ISA_INSTALL_DATADIR}"
   ISA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -41,10 +41,11 @@
 #include "isa/plant/parameters.hpp"
 #include "isa/rt/periodic_loop.hpp"
 #include "isa/service/fault.hpp"
-#include "isa/service/service_config.hpp"
 #include "isa/supervision/fault_monitor.hpp"
 #include "isa/supervision/link_check.hpp"
 #include "isa/supervision/reason_text.hpp"
+#include "isa/supervision/safe_action.hpp"
+#include "isa/supervision/supervision_limits.hpp"
 
 namespace isa::loop {
 
@@ -58,8 +59,8 @@ struct ClosedLoopParams {
   motion::DemandPipeline::Params pipeline;
   control::ControllerSelector::Params selector;
   ActiveTuning tuning;  // in force from the start
-  service::Supervision supervision;
-  service::SafeState safe_state = service::SafeState::kHold;
+  supervision::SupervisionLimits supervision;
+  supervision::SafeState safe_state = supervision::SafeState::kHold;
   supervision::LinkCheck::Params link;  // frames missed in a row: backend_link fault
   // A loop stall (info.latency_ns) longer than this is an rt_overrun fault: a device does not
   // wait for the loop. 0: stalls are not faults (the simulated plant waits).

@@ -12,8 +12,7 @@ loop::ClosedLoopParams closed_loop_params(const ActuatorConfig& config, const Rt
   params.tuning.demand_source = config.tuning.demand_source;
   params.tuning.smc = config.tuning.smc;
   params.tuning.linear = config.tuning.linear;
-  params.pipeline.motion.soft_limits = {config.soft_limits.min_position_m,
-                                        config.soft_limits.max_position_m};
+  params.pipeline.motion.soft_limits = config.soft_limits;
   params.pipeline.motion.stop_deceleration_m_s2 = config.supervision.stop_deceleration_m_s2;
   params.supervision = config.supervision;
   params.safe_state = config.safe_state;
