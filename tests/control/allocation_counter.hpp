@@ -1,5 +1,6 @@
-// Counts heap allocations made by this test binary (a replaced global operator new), so a
-// test can prove that a real-time call allocates nothing.
+// Counts heap allocations made by this test binary (it replaces every global operator new:
+// plain, array, nothrow and over-aligned), so a test can prove that a real-time call allocates
+// nothing.
 #pragma once
 
 #include <cstdint>
