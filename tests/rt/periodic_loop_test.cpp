@@ -150,18 +150,33 @@ TEST(PeriodicLoop, ReportsRefusedRealTimeSettingsAndRunsAnyway) {
   loop.stop();
 }
 
+// The highest-numbered CPU this process may run on. A container's or a CI runner's cpuset
+// need not contain CPU 0, and pinning outside the allowed set fails with EINVAL; taking the
+// last allowed one also differs from CPU 0 wherever more than one CPU is allowed.
+int last_allowed_cpu() {
+  cpu_set_t allowed;
+  CPU_ZERO(&allowed);
+  if (sched_getaffinity(0, sizeof allowed, &allowed) != 0) return -1;
+  for (int cpu = CPU_SETSIZE - 1; cpu >= 0; --cpu) {
+    if (CPU_ISSET(cpu, &allowed)) return cpu;
+  }
+  return -1;
+}
+
 // rt.cpu: the loop's thread runs on the CPU asked for; a CPU that does not exist is reported
 // and the loop runs anyway.
 TEST(PeriodicLoop, PinsItsThreadToTheConfiguredCpu) {
+  const int cpu = last_allowed_cpu();
+  ASSERT_GE(cpu, 0) << "sched_getaffinity gave no CPU";
   LoopConfig config = quiet_config(kMs);
-  config.cpu = 0;
+  config.cpu = cpu;
   std::atomic<int> cpu_seen{-1};
   PeriodicLoop pinned(config, [&](const CycleInfo&) { cpu_seen = sched_getcpu(); });
   const auto status = pinned.start();
   EXPECT_TRUE(status.pinned) << status.message;
   while (cpu_seen.load() < 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   pinned.stop();
-  EXPECT_EQ(cpu_seen.load(), 0);
+  EXPECT_EQ(cpu_seen.load(), cpu);
 
   config.cpu = CPU_SETSIZE + 1;
   std::atomic<int> calls{0};
