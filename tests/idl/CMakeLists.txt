@@ -7,8 +7,7 @@ target_compile_definitions(isa_idl_test_support PRIVATE ISA_SOURCE_DIR="${PROJEC
 
 add_executable(isa_idl_tests
   dds_test.cpp
-  qos_test.cpp
-  mirror_test.cpp)
-target_link_libraries(isa_idl_tests PRIVATE isa_idl_test_support isa::state_machine isa::control GTest::gtest_main)
+  qos_test.cpp)
+target_link_libraries(isa_idl_tests PRIVATE isa_idl_test_support GTest::gtest_main)
 target_compile_definitions(isa_idl_tests PRIVATE ISA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(isa_idl_tests DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 30)

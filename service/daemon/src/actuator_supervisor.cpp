@@ -22,9 +22,28 @@ constexpr std::int64_t kSetpointTimeWindow_ns = 10'000'000'000;
 using idl::copy_text;
 using rt::monotonic_now_ns;
 
+// The numbering is checked next to the Telemetry's conversion (telemetry_message.cpp).
 isa_v2_ActuatorState to_idl(service::State state) {
   return static_cast<isa_v2_ActuatorState>(state);
 }
+
+// State commands, motion kinds and the backend kind cross the wire by static_cast below.
+static_assert(static_cast<int>(service::Command::kEnable) == isa_v2_STATE_COMMAND_ENABLE);
+static_assert(static_cast<int>(service::Command::kHold) == isa_v2_STATE_COMMAND_HOLD);
+static_assert(static_cast<int>(service::Command::kActivate) == isa_v2_STATE_COMMAND_ACTIVATE);
+static_assert(static_cast<int>(service::Command::kDisable) == isa_v2_STATE_COMMAND_DISABLE);
+static_assert(static_cast<int>(service::Command::kQuickStop) == isa_v2_STATE_COMMAND_QUICK_STOP);
+static_assert(static_cast<int>(service::Command::kReset) == isa_v2_STATE_COMMAND_RESET);
+static_assert(service::kCommandCount == isa_v2_STATE_COMMAND_RESET + 1);
+static_assert(static_cast<int>(motion::MotionKind::kMoveTo) == isa_v2_MOTION_MOVE_TO);
+static_assert(static_cast<int>(motion::MotionKind::kStep) == isa_v2_MOTION_STEP);
+static_assert(static_cast<int>(motion::MotionKind::kSine) == isa_v2_MOTION_SINE);
+static_assert(static_cast<int>(motion::MotionKind::kSweep) == isa_v2_MOTION_SWEEP);
+static_assert(static_cast<int>(motion::MotionKind::kStop) == isa_v2_MOTION_STOP);
+static_assert(motion::kMotionKindCount == isa_v2_MOTION_STOP + 1);
+static_assert(motion::kMaxSweepPoints == isa_v2_MAX_SWEEP_POINTS);
+static_assert(static_cast<int>(service::BackendKind::kSimulated) == isa_v2_BACKEND_SIMULATED);
+static_assert(static_cast<int>(service::BackendKind::kHardware) == isa_v2_BACKEND_HARDWARE);
 
 ActiveTuning initial_tuning(const Actuator& actuator) {
   const service::InitialTuning& t = actuator.config().tuning;

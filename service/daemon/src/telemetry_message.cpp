@@ -1,6 +1,53 @@
 #include "telemetry_message.hpp"
 
+#include "isa/plant/sensor_frame.hpp"
+#include "isa/service/fault.hpp"
+#include "isa/service/state_machine.hpp"
+
 namespace isa::daemon {
+
+// The message carries the state by static_cast and the fault, limit and sensor-saturation sets
+// as they are: the IDL's numbers must be the C++ ones (a change on one side fails to compile).
+// v1's numbers are checked against v2's in idl/src/v1_compat.cpp.
+using service::bit;
+using service::Fault;
+using service::LimitFlag;
+using service::State;
+
+static_assert(static_cast<int>(State::kInit) == isa_v2_STATE_INIT);
+static_assert(static_cast<int>(State::kDisabled) == isa_v2_STATE_DISABLED);
+static_assert(static_cast<int>(State::kHold) == isa_v2_STATE_HOLD);
+static_assert(static_cast<int>(State::kActive) == isa_v2_STATE_ACTIVE);
+static_assert(static_cast<int>(State::kStopping) == isa_v2_STATE_STOPPING);
+static_assert(static_cast<int>(State::kFault) == isa_v2_STATE_FAULT);
+static_assert(service::kStateCount == isa_v2_STATE_FAULT + 1);
+
+static_assert(bit(Fault::kFollowingError) == isa_v2_FAULT_FOLLOWING_ERROR);
+static_assert(bit(Fault::kSupplyPressureLoss) == isa_v2_FAULT_SUPPLY_PRESSURE_LOSS);
+static_assert(bit(Fault::kPositionSensor) == isa_v2_FAULT_POSITION_SENSOR);
+static_assert(bit(Fault::kSpoolSensor) == isa_v2_FAULT_SPOOL_SENSOR);
+static_assert(bit(Fault::kForceSensor) == isa_v2_FAULT_FORCE_SENSOR);
+static_assert(bit(Fault::kPressureSensor) == isa_v2_FAULT_PRESSURE_SENSOR);
+static_assert(bit(Fault::kHardStrokeLimit) == isa_v2_FAULT_HARD_STROKE_LIMIT);
+static_assert(bit(Fault::kEstimatorDiverged) == isa_v2_FAULT_ESTIMATOR_DIVERGED);
+static_assert(bit(Fault::kControllerOutput) == isa_v2_FAULT_CONTROLLER_OUTPUT);
+static_assert(bit(Fault::kBackendLink) == isa_v2_FAULT_BACKEND_LINK);
+static_assert(bit(Fault::kRtOverrun) == isa_v2_FAULT_RT_OVERRUN);
+static_assert(bit(Fault::kSustainedOscillation) == isa_v2_FAULT_SUSTAINED_OSCILLATION);
+static_assert(service::kAllFaults == (isa_v2_FAULT_SUSTAINED_OSCILLATION << 1) - 1);
+
+static_assert(bit(LimitFlag::kSpoolSaturated) == isa_v2_LIMIT_SPOOL_SATURATED);
+static_assert(bit(LimitFlag::kSoftStroke) == isa_v2_LIMIT_SOFT_STROKE);
+static_assert(bit(LimitFlag::kSetpointStale) == isa_v2_LIMIT_SETPOINT_STALE);
+
+static_assert(plant::kSaturatedPosition == isa_v2_SATURATED_POSITION);
+static_assert(plant::kSaturatedSpool == isa_v2_SATURATED_SPOOL);
+static_assert(plant::kSaturatedForce == isa_v2_SATURATED_FORCE);
+static_assert(plant::kSaturatedSupplyPressure == isa_v2_SATURATED_SUPPLY_PRESSURE);
+static_assert(plant::kSaturatedReturnPressure == isa_v2_SATURATED_RETURN_PRESSURE);
+static_assert(plant::kSaturatedChamberPressure1 == isa_v2_SATURATED_CHAMBER_PRESSURE_1);
+static_assert(plant::kSaturatedChamberPressure2 == isa_v2_SATURATED_CHAMBER_PRESSURE_2);
+static_assert(plant::kSaturatedMotorCurrent == isa_v2_SATURATED_MOTOR_CURRENT);
 
 isa_v2_Telemetry to_message(const TelemetrySample& s, std::uint32_t actuator_id) {
   isa_v2_Telemetry t{};
@@ -26,7 +73,7 @@ isa_v2_Telemetry to_message(const TelemetrySample& s, std::uint32_t actuator_id)
   t.demand_velocity_m_s = s.demand.velocity_m_s;
   t.demand_acceleration_m_s2 = s.demand.acceleration_m_s2;
   t.demand_jerk_m_s3 = s.demand.jerk_m_s3;
-  t.controller_kind = static_cast<isa_v2_ControllerKind>(s.controller);
+  t.controller_kind = static_cast<isa_v2_ControllerKind>(s.controller);  // checked in tuning.cpp
   t.spool_command_m = s.spool_command_m;
   t.transfer_offset_m = s.transfer_offset_m;
   // The SMC's internals are meaningful only while it is the active controller.

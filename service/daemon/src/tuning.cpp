@@ -4,6 +4,20 @@
 
 namespace isa::daemon {
 
+// Controller kind, demand source and gain inversion cross the wire by static_cast (here, in
+// the Status and in the Telemetry): the IDL's numbers must be the C++ ones.
+static_assert(static_cast<int>(control::ControllerKind::kSlidingMode) ==
+              isa_v2_CONTROLLER_SLIDING_MODE);
+static_assert(static_cast<int>(control::ControllerKind::kLinear) == isa_v2_CONTROLLER_LINEAR);
+static_assert(static_cast<int>(control::DemandSource::kRaw) == isa_v2_DEMAND_RAW);
+static_assert(static_cast<int>(control::DemandSource::kLinearFilter) ==
+              isa_v2_DEMAND_LINEAR_FILTER);
+static_assert(static_cast<int>(control::DemandSource::kConstrainedTrajectory) ==
+              isa_v2_DEMAND_CONSTRAINED_TRAJECTORY);
+static_assert(static_cast<int>(control::GainInversionKind::kPiecewise) ==
+              isa_v2_INVERSION_PIECEWISE);
+static_assert(static_cast<int>(control::GainInversionKind::kExact) == isa_v2_INVERSION_EXACT);
+
 namespace {
 
 std::string joined(const config::ConfigError& error) {
