@@ -7,6 +7,7 @@ add_executable(isa_motion_tests
   motion_runner_test.cpp
   sweep_test.cpp
   demand_pipeline_test.cpp
+  demand_pipeline_invariants_test.cpp
   stopping_test.cpp
   closed_loop_sweep_test.cpp
   continuity.cpp
