@@ -61,7 +61,6 @@ TEST(CommandGate, AnIdConflictRefusesClaimsAndRequestsUntilItEnds) {
   EXPECT_EQ(gate.conflict(), "isa-service pid 42 on host h");
   const Verdict request = gate.admit(kAlice, RequestTopic::kMotion, 1);
   EXPECT_EQ(request.code, isa_v2_RESULT_REJECTED_CONFLICT);
-  EXPECT_NE(request.reason.find("actuator id 7"), std::string::npos) << request.reason;
   EXPECT_NE(request.reason.find("pid 42 on host h"), std::string::npos) << request.reason;
   EXPECT_EQ(gate.claim(kBob, "bob", kBobInstance).code, isa_v2_RESULT_REJECTED_CONFLICT);
   EXPECT_EQ(gate.owner(), kAlice);

@@ -128,7 +128,9 @@ TEST_F(ServiceProcess, AllStopDuringAGentleStopBrakesAtTheQuickStopRate) {
   const std::uint64_t request = operator_console.send_all_stop(kActuatorId);
   const auto results = operator_console.all_stop_results(request, 1, 5s);
   ASSERT_EQ(results.size(), 1u);
+  EXPECT_EQ(results.front().code, isa_v2_RESULT_ACCEPTED) << results.front().reason;
   EXPECT_EQ(results.front().state_before, isa_v2_STATE_STOPPING);
+  EXPECT_EQ(results.front().state_after, isa_v2_STATE_STOPPING);
   EXPECT_TRUE(contains(results.front().reason, "quick-stop deceleration"))
       << results.front().reason;
   const auto first = owner.fresh_telemetry(1s);
