@@ -71,3 +71,6 @@ actuators:
                                           # two encoder periods): position_sensor fault
       hard_stroke_margin_m: 0.002         # estimated position this far outside [0, stroke]:
                                           # hard_stroke_limit fault
+    backend_link:                         # the loop's check of the backend's frames
+      max_missed_frames: 10               # device frame periods in a row without a fresh
+                                          # frame: backend_link fault (10 at 10 kHz: 1 ms)

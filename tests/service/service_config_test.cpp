@@ -12,6 +12,8 @@
 #include <utility>
 #include <vector>
 
+#include "isa/service/closed_loop_params.hpp"
+
 namespace isa::service {
 namespace {
 
@@ -327,6 +329,16 @@ TEST(ServiceConfig, SupervisionFieldsLoadAndAreRangeChecked) {
                  "supervision.hard_stroke_margin_m = 0.5 is outside the allowed range [0, 0.1]");
   EXPECT_PROBLEM(edited("      hard_stroke_margin_m: 0.002", ""),
                  "supervision.hard_stroke_margin_m is missing (expected a number in [0, 0.1])");
+}
+
+TEST(ServiceConfig, BackendLinkLimitLoadsReachesTheLoopAndIsRangeChecked) {
+  const ServiceConfig c = parse_service_config(
+      edited("max_missed_frames: 10", "max_missed_frames: 25"), "test", kConfigDir);
+  EXPECT_EQ(c.actuators.at(0).backend_link.max_missed_frames, 25);
+  EXPECT_EQ(closed_loop_params(c.actuators.at(0), c.rt).link.max_missed_frames, 25);
+  EXPECT_PROBLEM(
+      edited("max_missed_frames: 10", "max_missed_frames: 0"),
+      "actuators[0].backend_link.max_missed_frames = 0 is outside the allowed range [1, 1e+05]");
 }
 
 TEST(ServiceConfig, StaleTimeIsOffOrAtLeastTwoEncoderSamples) {

@@ -16,6 +16,7 @@ loop::ClosedLoopParams closed_loop_params(const ActuatorConfig& config, const Rt
   params.pipeline.motion.stop_deceleration_m_s2 = config.supervision.stop_deceleration_m_s2;
   params.supervision = config.supervision;
   params.safe_state = config.safe_state;
+  params.link = config.backend_link;
   // The simulated plant waits for the loop; a device does not (RtOptions::max_stall_s).
   if (config.backend != BackendKind::kSimulated)
     params.max_stall_ns = std::llround(rt.max_stall_s * 1e9);

@@ -85,6 +85,7 @@ void describe_actuator(ActuatorConfig& a, int& id, std::string& plant_parameters
   section(v, "tuning", [&] { a.tuning.describe(v); });
   section(v, "soft_limits", [&] { a.soft_limits.describe(v); });
   section(v, "supervision", [&] { a.supervision.describe(v); });
+  section(v, "backend_link", [&] { a.backend_link.describe(v); });
 }
 
 std::string resolve_plant_path(const std::string& value, const std::string& base_dir) {

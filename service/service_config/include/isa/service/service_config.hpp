@@ -26,6 +26,7 @@
 #include "isa/motion/soft_limits.hpp"
 #include "isa/plant/parameters.hpp"
 #include "isa/rt/periodic_loop.hpp"
+#include "isa/supervision/link_check.hpp"
 #include "isa/supervision/safe_action.hpp"
 #include "isa/supervision/supervision_limits.hpp"
 
@@ -91,6 +92,7 @@ struct ActuatorConfig {
   motion::SoftLimits soft_limits;
   supervision::SupervisionLimits supervision;
   supervision::SafeState safe_state = supervision::SafeState::kHold;
+  supervision::LinkCheck::Params backend_link;  // the loop's check of the backend's frames
 };
 
 struct ServiceConfig {
