@@ -9,7 +9,8 @@ add_library(isa_daemon STATIC
   src/qos_mismatch_monitor.cpp
   src/service.cpp
   src/telemetry_message.cpp src/tuning.cpp)
-target_include_directories(isa_daemon PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# The daemon's headers are its own (white-box tests add the folder themselves).
+target_include_directories(isa_daemon PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(isa_daemon PUBLIC isa::loop isa::service_config isa::state_machine isa::control
                       isa::plant isa::rt isa::idl isa::supervision isa::motion spdlog::spdlog Threads::Threads)
 
