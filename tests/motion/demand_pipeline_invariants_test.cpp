@@ -172,13 +172,13 @@ class Scenario {
          std::to_string(stream_.feed_forward) + " rate " + std::to_string(stream_.rate_m_s));
   }
 
-  // The largest amplitude at `frequency_Hz` whose peak acceleration a stop can brake within
-  // the velocity cap. A stop (STOPPING, abort, a new motion) brakes with the generator's
-  // jerk limit from the demand as it is: from a sine's peak acceleration A w^2 it first
-  // speeds up by (A w^2)^2 / 2J before it decelerates. A valid 40 Hz sine at the velocity
-  // cap (A = 1.79 mm, 112 m/s^2) stopped while accelerating reaches 2.6 m/s and is clamped
-  // at the soft limit (reported, not fixed here): so the draws keep A w^2 <= 10 m/s^2
-  // (at most 0.025 m/s more).
+  // The largest amplitude at `frequency_Hz` whose peak acceleration a hand-over can take off
+  // within the velocity cap. A STOP, STOPPING or an abort brakes with BrakeProfile, which
+  // raises its jerk for such accelerations (stopping.hpp: at most 0.225 m/s gained); but a
+  // new motion taking over through the trajectory generator (a MOVE_TO, a SINE approaching
+  // its centre) still starts at the generator's jerk limit from the demand as it is and first
+  // speeds up by (A w^2)^2 / 2J (left alone, in the closing note): so the draws keep
+  // A w^2 <= 10 m/s^2 (at most 0.025 m/s more).
   static double brakeable_amplitude_m(double frequency_Hz) {
     const double w = 2.0 * 3.14159265358979323846 * frequency_Hz;
     return std::min(kBrakeableAcceleration_m_s2 / (w * w), kStreamRate_m_s / w);

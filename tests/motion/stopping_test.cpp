@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <numbers>
 #include <random>
 
 #include "isa/control/trajectory_generator.hpp"
@@ -36,14 +37,22 @@ TEST(BrakeProfile, RandomStatesBrakeToRestWithinTheLimitsWithoutReversing) {
     // a second plan brakes the small reverse velocity left.
     const double a_in_motion =
         start.velocity_m_s >= 0 ? start.acceleration_m_s2 : -start.acceleration_m_s2;
+    // The jerk limit, raised for an acceleration beyond the deceleration (stopping.hpp).
+    const double free = std::max(d, std::sqrt(2 * kJerk * kMaxBrakeSpeedGain_m_s));
+    const double jerk = kJerk * std::max(1.0, std::pow(start.acceleration_m_s2 / free, 2));
     const bool reverses =
-        a_in_motion < 0 && std::abs(start.velocity_m_s) < a_in_motion * a_in_motion / (2 * kJerk);
+        a_in_motion < 0 && std::abs(start.velocity_m_s) < a_in_motion * a_in_motion / (2 * jerk);
     too_hard += reverses;
     const double peak_a = std::max(std::abs(start.acceleration_m_s2), d) * (1 + 1e-9);
     for (double t = 0; t <= brake.duration_s() + 1e-3; t += 1e-4) {
       const control::Demand s = brake.at(t);
       ASSERT_LE(std::abs(s.acceleration_m_s2), peak_a);
-      ASSERT_LE(std::abs(s.jerk_m_s3), kJerk);
+      ASSERT_LE(std::abs(s.jerk_m_s3), jerk * (1 + 1e-12));
+      // Never faster than at the start by more than taking off an acceleration of D adds.
+      ASSERT_LE(std::abs(s.velocity_m_s),
+                std::abs(start.velocity_m_s) +
+                    std::max(d * d / (2 * kJerk), kMaxBrakeSpeedGain_m_s) + 1e-12)
+          << n << " t " << t;
       if (!reverses) {
         ASSERT_GE(s.velocity_m_s * start.velocity_m_s, -1e-12) << n << " t " << t;
       }
@@ -60,6 +69,28 @@ TEST(BrakeProfile, RandomStatesBrakeToRestWithinTheLimitsWithoutReversing) {
     EXPECT_NEAR(before_end.position_m, brake.end().position_m, 1e-12);
   }
   EXPECT_GT(too_hard, 0);  // the case is exercised
+}
+
+// A 40 Hz sine at the velocity cap (A = 1.79 mm: 0.45 m/s, 112 m/s^2) stopped at 45 degrees
+// past its centre, still accelerating (79 m/s^2): the brake gains at most
+// max(D^2/2J, dv) = 0.225 m/s and stops within 20 mm (at the plain jerk limit it gained
+// a^2/2J = 1.6 m/s and travelled 157 mm, into the soft limit).
+TEST(BrakeProfile, AFastSinesAccelerationIsTakenOffWithoutGainingSpeed) {
+  const double w = 2.0 * std::numbers::pi * 40.0;
+  const double amplitude_m = 0.45 / w;
+  const double phase = -std::numbers::pi / 4.0;
+  const control::Demand start{0.05 + amplitude_m * std::sin(phase),
+                              amplitude_m * w * std::cos(phase),
+                              -amplitude_m * w * w * std::sin(phase), 0.0};
+  ASSERT_GT(start.acceleration_m_s2, 70.0);
+  BrakeProfile brake;
+  brake.plan(start, 20.0, kJerk);
+  double fastest = 0.0;
+  for (double t = 0; t <= brake.duration_s(); t += 1e-5)
+    fastest = std::max(fastest, brake.at(t).velocity_m_s);
+  EXPECT_LE(fastest, start.velocity_m_s + kMaxBrakeSpeedGain_m_s + 1e-9);
+  EXPECT_EQ(brake.end().velocity_m_s, 0.0);
+  EXPECT_LT(brake.end().position_m - start.position_m, 0.02) << "travel";
 }
 
 TEST(BrakeProfile, CruiseBrakeMatchesTheClosedForm) {

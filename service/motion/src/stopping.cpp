@@ -1,5 +1,6 @@
 #include "isa/motion/stopping.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace isa::motion {
@@ -22,7 +23,10 @@ void BrakeProfile::plan(const control::Demand& state, double deceleration_m_s2, 
   const double v = sign * state.velocity_m_s;
   const double a = sign * state.acceleration_m_s2;
   const double d = deceleration_m_s2;
-  const double j = jerk_m_s3;
+  // A large acceleration (a fast sine's) is taken off with the jerk raised so that the speed
+  // it adds meanwhile stays within what an acceleration of max(D, the free one) adds.
+  const double free = std::max(d, std::sqrt(2.0 * jerk_m_s3 * kMaxBrakeSpeedGain_m_s));
+  const double j = jerk_m_s3 * std::max(1.0, (a / free) * (a / free));
   std::array<double, 3> durations{};
   std::array<double, 3> jerks{};
   const bool comes_to_rest = !(a < 0.0 && v < a * a / (2 * j));

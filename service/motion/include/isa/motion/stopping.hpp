@@ -9,6 +9,11 @@
 //   phase 1 lasts |a0 + A_p| / J, phase 3 A_p / J.
 // When the brake is already too hard to stop without reversing (a0 < 0 and v0 < a0^2/(2J)),
 // the profile only takes the acceleration off; what is left is planned again from there.
+// Taking off an acceleration a0 at the jerk limit first gains a0^2/(2J) of speed: 3.1 m/s
+// from a 40 Hz sine at the velocity cap (A w^2 = 112 m/s^2), which then ran into the soft
+// limit. So J is raised to J (a0/A_f)^2 when |a0| > A_f = max(D, sqrt(2 J dv)), dv =
+// kMaxBrakeSpeedGain_m_s: the gain (and a reversal) stays within max(D^2/(2J), dv); below
+// A_f J is kept (every stop from a generator-driven motion: see the constant).
 // Position, velocity and acceleration are continuous (from the demand it starts at), the jerk
 // is bang-bang as the trajectory generator's. The trajectory generator sent to the rest
 // position at these limits used to overshoot it and come back (0.25 mm at 2 m/s^2 from
@@ -24,6 +29,13 @@
 #include "isa/motion/soft_limits.hpp"
 
 namespace isa::motion {
+
+// The speed a brake may gain while it takes off an acceleration at the plain jerk limit: half
+// the generator's default velocity cap (0.45 m/s). At J = 2000 m/s^3 that keeps J up to
+// A_f = 30 m/s^2, above the generator's own peak acceleration at 200 bar (27.6 m/s^2,
+// measured on the default plant, 10 <-> 90 mm moves), so only faster demands (a sine, a raw
+// stream) are braked with a raised jerk.
+inline constexpr double kMaxBrakeSpeedGain_m_s = 0.225;
 
 class BrakeProfile {
  public:
