@@ -47,6 +47,13 @@ TEST_F(ServiceProcess, ClaimEnableActivateTrackSetpointAndStop) {
   ASSERT_TRUE(client.wait_status(20s, [](const isa_v2_Status& s) {
     return s.state == isa_v2_STATE_DISABLED;
   })) << "no DISABLED Status from isa-service";
+  // The simulated plant's frames, as the loop's link check counted them: all fresh.
+  const auto link = client.wait_status(
+      5s, [](const isa_v2_Status& s) { return s.backend_link.fresh_frames > 1000; });
+  ASSERT_TRUE(link) << "Status.backend_link never counted the backend's frames";
+  EXPECT_EQ(link->backend_link.stale_reads, 0u);
+  EXPECT_EQ(link->backend_link.frames_lost, 0u);
+  EXPECT_EQ(link->backend_link.device_faults, 0u);
 
   // Without command rights nothing is accepted.
   auto r = client.command(isa_v2_STATE_COMMAND_ENABLE);
