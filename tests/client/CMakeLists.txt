@@ -29,6 +29,6 @@ find_package(Python3 COMPONENTS Interpreter)
 if(Python3_FOUND)
   add_test(NAME isa_client_link_layers
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_client_links.py
-            --cmake ${CMAKE_COMMAND} --build-dir ${PROJECT_BINARY_DIR}
+            --cmake ${CMAKE_COMMAND} --source-dir ${PROJECT_SOURCE_DIR}
             --out ${CMAKE_CURRENT_BINARY_DIR}/link-graph)
 endif()

@@ -1,10 +1,12 @@
 #!/usr/bin/env python3
 """No client target may depend on the plant, the controllers, the study or the motion code,
 directly or through another target: the clients speak DDS and analyse signals (isa::signal),
-nothing more. Reads the target graph CMake writes for the build tree (cmake --graphviz) and
-fails naming each offending path, e.g. "isactl -> isactl_core -> isa_sim".
+nothing more. Configures the source tree into a scratch build tree under --out (never the
+build tree the tests run from: re-configuring it mid-run refreshed the git revision the
+programs are stamped with) with cmake --graphviz, reads the target graph and fails naming
+each offending path, e.g. "isactl -> isactl_core -> isa_sim".
 
-    check_client_links.py --build-dir BUILD --out DIR [--cmake CMAKE] [--print-graph]
+    check_client_links.py --source-dir SRC --out DIR [--cmake CMAKE] [--print-graph]
 
 --print-graph prints the direct dependencies of our libraries and programs (targets named
 isa*, not the tests' own), one line each: the compact graph service/README.md shows.
@@ -62,15 +64,15 @@ def offending_paths(graph, root):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--build-dir", required=True)
+    parser.add_argument("--source-dir", required=True)
     parser.add_argument("--out", required=True, help="folder for the graphviz files")
     parser.add_argument("--cmake", default="cmake")
     parser.add_argument("--print-graph", action="store_true")
     args = parser.parse_args()
     os.makedirs(args.out, exist_ok=True)
     dot = os.path.join(args.out, "deps.dot")
-    subprocess.run([args.cmake, f"--graphviz={dot}", args.build_dir], check=True,
-                   stdout=subprocess.DEVNULL)
+    subprocess.run([args.cmake, "-S", args.source_dir, "-B", os.path.join(args.out, "tree"),
+                    f"--graphviz={dot}"], check=True, stdout=subprocess.DEVNULL)
     graph = read_graph(dot)
     if args.print_graph:
         ours_only = sorted(n for n in graph if ours(n))

@@ -40,18 +40,6 @@
 
 namespace isa::plant {
 
-// The measured channels of a SensorFrame, in its order: what a corruption hits.
-enum class SensorChannel : std::uint8_t {
-  kPosition,
-  kSpool,
-  kForce,
-  kSupplyPressure,
-  kReturnPressure,
-  kChamberPressure1,
-  kChamberPressure2,
-};
-inline constexpr int kSensorChannelCount = 7;
-
 // The channel's value in `sensors`.
 double& channel_value(SensorFrame& sensors, SensorChannel channel);
 

@@ -18,6 +18,19 @@ enum SensorSaturation : std::uint32_t {
   kSaturatedMotorCurrent = 1u << 7,
 };
 
+// The measured channels of a SensorFrame, in its order (the fault monitor checks them, the
+// fault-injecting backend corrupts them).
+enum class SensorChannel : std::uint8_t {
+  kPosition,
+  kSpool,
+  kForce,
+  kSupplyPressure,
+  kReturnPressure,
+  kChamberPressure1,
+  kChamberPressure2,
+};
+inline constexpr int kSensorChannelCount = 7;
+
 struct SensorFrame {
   double time_s = 0.0;                      // sample time on the plant's clock
   double piston_position_m = 0.0;           // absolute encoder, held between its samples

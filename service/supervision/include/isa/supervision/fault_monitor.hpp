@@ -47,17 +47,9 @@
 
 namespace isa::supervision {
 
-// The sensor channels checked, in the order of SensorFrame.
-enum class Channel : int {
-  kPosition = 0,
-  kSpool,
-  kForce,
-  kSupplyPressure,
-  kReturnPressure,
-  kChamberPressure1,
-  kChamberPressure2,
-};
-inline constexpr int kChannelCount = 7;
+// The sensor channels checked: the frame's own list.
+using Channel = plant::SensorChannel;
+inline constexpr int kChannelCount = plant::kSensorChannelCount;
 
 // The channel's name in reasons ("chamber_pressure_1").
 std::string_view channel_name(Channel channel);
