@@ -106,7 +106,7 @@ class ActuatorSupervisor {
   std::uint64_t last_rejected_setpoint_client_ = 0;
   std::string last_setpoint_rejection_;
   std::uint64_t rt_refused_setpoints_ = 0;  // the RT side's count, from its feedback
-  supervision::LinkCheck::Counts link_;      // the backend's frames, from the feedback
+  supervision::LinkCheck::Counts link_;     // the backend's frames, from the feedback
   std::int64_t frame_age_max_ns_ = 0;
   // Motions handed to the RT side and not yet ended: tag -> who asked.
   struct PendingMotion {
