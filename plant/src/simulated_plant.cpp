@@ -42,10 +42,17 @@ void SimulatedPlant::advance() {
 
 BackendResult SimulatedPlant::activate() {
   origin_set_ = false;
+  active_ = true;
   return BackendResult::kOk;
 }
 
+void SimulatedPlant::deactivate() {
+  apply_valve_command(0.0);
+  active_ = false;
+}
+
 ReadStatus SimulatedPlant::read(std::int64_t now_ns, BackendFrame& frame) {
+  if (!active_) return ReadStatus::kLost;
   const auto periods = static_cast<std::int64_t>(period_);
   const bool first = !origin_set_;
   if (first) {

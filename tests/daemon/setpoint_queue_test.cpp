@@ -168,5 +168,19 @@ TEST_F(SetpointQueue, WhatTheRtSideRefusesIsCounted) {
   EXPECT_EQ(status().rt_refused_setpoints, 2u);
 }
 
+// A backend that does not start (its lifecycle's error) takes the actuator from INIT to FAULT
+// with a backend_link fault naming the error, instead of to DISABLED.
+TEST_F(SetpointQueue, ABackendThatDoesNotStartIsABackendLinkFault) {
+  supervisor_.backend_started("no reply from 10.0.0.7:5000");
+  EXPECT_EQ(supervisor_.state(), service::State::kFault);
+  const isa_v2_Status s = status();
+  EXPECT_EQ(s.state, isa_v2_STATE_FAULT);
+  EXPECT_EQ(s.latched_faults & isa_v2_FAULT_BACKEND_LINK, isa_v2_FAULT_BACKEND_LINK);
+  EXPECT_NE(
+      std::string(s.transition_reason).find("backend did not start: no reply from 10.0.0.7:5000"),
+      std::string::npos)
+      << s.transition_reason;
+}
+
 }  // namespace
 }  // namespace isa::daemon

@@ -11,6 +11,7 @@
 #include "isa/plant/simulated_plant.hpp"
 #include "isa/service/closed_loop_params.hpp"
 #include "isa/service/service_config.hpp"
+#include "loop_fixture.hpp"
 #include "sample_config.hpp"
 
 namespace isa::loop {
@@ -98,6 +99,19 @@ TEST(LinkFault, ANonFiniteChannelIsThatSensorsFault) {
   EXPECT_EQ(fx.loop().latched_faults() & service::bit(service::Fault::kPositionSensor),
             service::bit(service::Fault::kPositionSensor));
   EXPECT_EQ(fx.loop().latched_faults() & service::bit(service::Fault::kBackendLink), 0u);
+}
+
+// A backend that was never activated gives no frames: the link check faults after the limit,
+// with the valve at null, as for a link that never came up.
+TEST(LinkFault, ABackendNeverActivatedIsALinkFault) {
+  testing::LoopFixture fx({}, {}, 0, false);
+  fx.mode(service::State::kDisabled);
+  for (int i = 0; i < 9; ++i) fx.step();
+  EXPECT_EQ(fx.loop().sample().active_faults, 0u);
+  fx.step();
+  EXPECT_EQ(fx.loop().sample().active_faults, service::bit(service::Fault::kBackendLink));
+  EXPECT_EQ(fx.loop().sample().read_status, plant::ReadStatus::kLost);
+  EXPECT_EQ(fx.loop().sample().spool_command_m, 0.0);
 }
 
 // A seeded random schedule of short drops and delays (too short to fault): the loop's counts

@@ -19,13 +19,14 @@ inline constexpr std::int64_t kPeriod_ns = 100'000;
 class LoopFixture {
  public:
   // The sample configuration with `pattern` replaced by `replacement` (sample_config.hpp).
+  // `activate`: false leaves the backend inactive (its reads are kLost).
   explicit LoopFixture(const std::string& pattern = {}, const std::string& replacement = {},
-                       std::int64_t max_stall_ns = 0)
+                       std::int64_t max_stall_ns = 0, bool activate = true)
       : config_(service::parse_service_config(
             daemon::testing::sample_config_text(pattern, replacement), "test", ".")),
         plant_(actuator().plant),
         loop_(plant_, params(max_stall_ns)) {
-    plant_.activate();
+    if (activate) plant_.activate();
   }
 
   const service::ActuatorConfig& actuator() const { return config_.actuators.at(0); }

@@ -56,7 +56,8 @@ class ActuatorBackend {
   virtual std::string_view error() const = 0;
 
   // ---- RT ----
-  // The newest frame at `now_ns` into `frame` (left as it was for kLost).
+  // The newest frame at `now_ns` into `frame` (left as it was for kLost). Before a successful
+  // activate() and after deactivate(): kLost (there is no exchange).
   virtual ReadStatus read(std::int64_t now_ns, BackendFrame& frame) = 0;
   // The spool position demand x_sd [m] from `now_ns` on; clamped to the spool range, and a
   // non-finite value is taken as valve null (0).

@@ -31,7 +31,7 @@ class SimulatedPlant final : public ActuatorBackend {
   // ActuatorBackend.
   BackendResult configure() override { return BackendResult::kOk; }
   BackendResult activate() override;
-  void deactivate() override { apply_valve_command(0.0); }
+  void deactivate() override;
   std::string_view error() const override { return {}; }
   ReadStatus read(std::int64_t now_ns, BackendFrame& frame) override;
   void write(double spool_demand_m, std::int64_t) override { apply_valve_command(spool_demand_m); }
@@ -75,6 +75,7 @@ class SimulatedPlant final : public ActuatorBackend {
   // Backend clock: the loop time of plant time 0 (set by the first read after activate()).
   std::int64_t origin_ns_ = 0;
   bool origin_set_ = false;
+  bool active_ = false;  // between activate() and deactivate(): reads give frames
   std::uint64_t last_read_period_ = 0;
 };
 
