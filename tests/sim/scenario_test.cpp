@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "isa/config/field_visitor.hpp"
+#include "isa/service/fault.hpp"
 #include "isa/sim/runner.hpp"
 
 namespace isa::sim {
@@ -141,6 +142,19 @@ TEST(Runner, DeterministicAndStableOnTheNominalStep) {
   // The controller internals are logged.
   EXPECT_NE(a.trace[500].smc_boundary_layer_m_s2, 0.0);
   EXPECT_NE(trace_csv_header().find("smc_surface_m_s2"), std::string::npos);
+  EXPECT_EQ(a.summary.first_fault, 0u);  // the service's monitor saw nothing to stop
+}
+
+// The study runs the service's loop with its fault monitor observing: a lambda far beyond the
+// limit limit-cycles, the monitor names it (the run itself goes on, to be measured).
+TEST(Runner, SaysWhichFaultTheServiceWouldHaveRaised) {
+  Scenario s;
+  s.smc.lambda_rad_s = 2.0 * std::numbers::pi * 150.0;
+  const RunResult r = run_scenario(s, false);
+  EXPECT_TRUE(r.summary.unstable);
+  EXPECT_NE(r.summary.first_fault & service::bit(service::Fault::kSustainedOscillation), 0u);
+  EXPECT_GT(r.summary.first_fault_time_s, s.demand.start_time_s);
+  EXPECT_LT(r.summary.first_fault_time_s, s.duration_s);
 }
 
 }  // namespace
