@@ -146,7 +146,7 @@ TEST(Runner, DeterministicAndStableOnTheNominalStep) {
 }
 
 // The study runs the service's loop with its fault monitor observing: a lambda far beyond the
-// limit limit-cycles, the monitor names it (the run itself goes on, to be measured).
+// stable range limit-cycles, the monitor names it (the run itself goes on, to be measured).
 TEST(Runner, SaysWhichFaultTheServiceWouldHaveRaised) {
   Scenario s;
   s.smc.lambda_rad_s = 2.0 * std::numbers::pi * 150.0;
