@@ -40,7 +40,7 @@ class SetpointQueue : public ::testing::Test {
     }
   }
   void activate() {
-    supervisor_.handle(service::Event::kInitComplete);
+    supervisor_.backend_started(actuator_.start_backend());
     isa_v2_OwnershipRequest claim{};
     claim.actuator_id = 1;
     claim.client_id = kClient;
@@ -158,7 +158,7 @@ TEST_F(SetpointQueue, SetpointsWhileAMotionRunsAreRefusedOnTheDdsSideWithTheReas
 // What reaches the RT side in a state that no longer takes setpoints (here pushed straight
 // into the inbox in HOLD) is refused there and counted.
 TEST_F(SetpointQueue, WhatTheRtSideRefusesIsCounted) {
-  supervisor_.handle(service::Event::kInitComplete);
+  supervisor_.backend_started(actuator_.start_backend());
   step(10);
   loop::SetpointCommand late;
   late.setpoint.position_m = 0.05;
