@@ -13,8 +13,10 @@
 // Who decides what: the state machine lives on the non-RT side, which validates every
 // command; this loop follows the states it is sent (ModeCommand) and reports back what the
 // non-RT side needs (epoch, at_rest, faults, refused setpoints, motion events). The first
-// fault latches the safe state here, in the same cycle, before the non-RT side has seen it;
-// it stays until a ModeCommand takes FAULT to DISABLED (a successful RESET).
+// fault latches the safe state here, before the non-RT side has seen it: one known before
+// the controller runs (the link's, the loop's own) already sets that cycle's command, one
+// the monitor finds sets the next cycle's. It stays until a ModeCommand takes FAULT to
+// DISABLED (a successful RESET).
 //
 // Two clocks (issue 10 item 2): the loop's (the periods a step stands for: the demand and
 // the controllers run that long) and the backend's (the time between frames: what the

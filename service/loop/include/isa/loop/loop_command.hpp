@@ -1,14 +1,16 @@
 // What the non-RT side sends the closed loop, in one ordered queue per actuator (issue 12
 // item 3): a state to run in, a setpoint, a motion, a tuning. The RT side takes them in the
-// order they were sent, every cycle before it runs, so a QUICK_STOP sent after a burst of
-// setpoints is applied after them and in the same cycle, never overtaken nor delayed. The
-// non-RT side validates everything before it sends (ranges, the state machine, ownership);
-// the RT side refuses only what its own state forbids since (a fault it latched, a motion
-// running) and reports that back (ClosedLoop::refused_setpoints(), an ABORTED motion).
-// Trivially copyable, fixed size: the queue is an rt::SpscRing.
+// order they were sent, every cycle before the demand and the controllers run (after the
+// frame and the estimate, which an entered state latches), so a QUICK_STOP sent after a
+// burst of setpoints is applied after them and in the same cycle, never overtaken nor
+// delayed. The non-RT side validates everything before it sends (ranges, the state machine,
+// ownership); the RT side refuses only what its own state forbids since (a fault it latched,
+// a motion running) and reports that back (ClosedLoop::refused_setpoints(), an ABORTED
+// motion). Trivially copyable, fixed size: the queue is an rt::SpscRing.
 #pragma once
 
 #include <cstdint>
+#include <type_traits>
 #include <variant>
 
 #include "isa/loop/active_tuning.hpp"
@@ -44,6 +46,7 @@ struct TuningCommand {
 };
 
 using LoopCommand = std::variant<ModeCommand, SetpointCommand, MotionCommand, TuningCommand>;
+static_assert(std::is_trivially_copyable_v<LoopCommand>);
 
 // One per actuator. 256 deep: a cycle's worth of a setpoint flood (the service has taken
 // 53-67 k setpoints/s, 5-7 per 100 us cycle) many times over, with room kept for the
