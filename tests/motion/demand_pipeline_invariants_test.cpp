@@ -46,7 +46,6 @@ constexpr double kMax_m = 0.095;
 // and the test's setpoint streams stay below it, so no cycle may travel further.
 constexpr double kFastest_m_s = 0.45;
 constexpr double kStreamRate_m_s = 0.3;
-constexpr double kBrakeableAcceleration_m_s2 = 10.0;  // see brakeable_amplitude_m()
 // The generator's default jerk limit: its jerk switches between +/- this inside a period.
 constexpr double kJerkLimit_m_s3 = 2000.0;
 // A derivative may change within a period a little beyond its end values (the linear
@@ -172,16 +171,15 @@ class Scenario {
          std::to_string(stream_.feed_forward) + " rate " + std::to_string(stream_.rate_m_s));
   }
 
-  // The largest amplitude at `frequency_Hz` whose peak acceleration a hand-over can take off
-  // within the velocity cap. A STOP, STOPPING or an abort brakes with BrakeProfile, which
-  // raises its jerk for such accelerations (stopping.hpp: at most 0.225 m/s gained); but a
-  // new motion taking over through the trajectory generator (a MOVE_TO, a SINE approaching
-  // its centre) still starts at the generator's jerk limit from the demand as it is and first
-  // speeds up by (A w^2)^2 / 2J (left alone, in the closing note): so the draws keep
-  // A w^2 <= 10 m/s^2 (at most 0.025 m/s more).
-  static double brakeable_amplitude_m(double frequency_Hz) {
+  // The largest amplitude at `frequency_Hz` the draws use: the stream rate's (A w <= 0.3 m/s),
+  // however large A w^2. Every hand-over out of a fast sine (a stop's brake, a new motion or a
+  // HOLD through the generator) releases its acceleration with a raised jerk
+  // (stopping.hpp), so none speeds up by more than kMaxBrakeSpeedGain_m_s first; before, the
+  // draws had to keep A w^2 <= 10 m/s^2 (a 40 Hz sine at the velocity cap stopped into the
+  // soft limit at 2.6 m/s).
+  static double sine_amplitude_m(double frequency_Hz) {
     const double w = 2.0 * 3.14159265358979323846 * frequency_Hz;
-    return std::min(kBrakeableAcceleration_m_s2 / (w * w), kStreamRate_m_s / w);
+    return kStreamRate_m_s / w;
   }
 
   MotionSpec random_spec() {
@@ -203,14 +201,14 @@ class Scenario {
       case MotionKind::kSine:
         s.centre_position_m = uniform(0.02, 0.08);
         s.frequency_Hz = uniform(1.0, 40.0);
-        s.amplitude_m = uniform(0.1, 1.0) * brakeable_amplitude_m(s.frequency_Hz);
+        s.amplitude_m = uniform(0.1, 1.0) * sine_amplitude_m(s.frequency_Hz);
         s.duration_s = chance(0.5) ? 0.0 : uniform(0.05, 0.6);
         break;
       case MotionKind::kSweep:
         s.centre_position_m = uniform(0.02, 0.08);
         s.start_frequency_Hz = uniform(10.0, 40.0);
         s.stop_frequency_Hz = s.start_frequency_Hz * uniform(1.2, 3.0);
-        s.amplitude_m = uniform(0.1, 1.0) * brakeable_amplitude_m(s.stop_frequency_Hz);
+        s.amplitude_m = uniform(0.1, 1.0) * sine_amplitude_m(s.stop_frequency_Hz);
         s.frequency_count = static_cast<std::uint32_t>(uniform_int(2, 4));
         s.settle_cycles = static_cast<std::uint32_t>(uniform_int(0, 2));
         s.measure_cycles = static_cast<std::uint32_t>(uniform_int(1, 3));

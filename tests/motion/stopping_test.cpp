@@ -93,6 +93,27 @@ TEST(BrakeProfile, AFastSinesAccelerationIsTakenOffWithoutGainingSpeed) {
   EXPECT_LT(brake.end().position_m - start.position_m, 0.02) << "travel";
 }
 
+// A generator taking over from the same state releases the acceleration first: continuous at
+// the start, at most 0.225 m/s gained, acceleration 0 at the end; a small acceleration (below
+// sqrt(2 J 0.225) = 30 m/s^2) is left to the generator (no release).
+TEST(AccelerationRelease, TakesALargeAccelerationOffWithoutGainingMoreThanTheLimit) {
+  const control::Demand start{0.05, 0.32, 79.0, 0.0};
+  AccelerationRelease release;
+  release.plan(start, kJerk);
+  ASSERT_GT(release.duration_s(), 0.0);
+  EXPECT_EQ(release.at(0.0).position_m, start.position_m);
+  EXPECT_EQ(release.at(0.0).velocity_m_s, start.velocity_m_s);
+  EXPECT_EQ(release.at(0.0).acceleration_m_s2, start.acceleration_m_s2);
+  const control::Demand end = release.at(release.duration_s());
+  EXPECT_EQ(end.acceleration_m_s2, 0.0);
+  EXPECT_NEAR(end.velocity_m_s, start.velocity_m_s + kMaxBrakeSpeedGain_m_s, 1e-12);
+  // Past its end it goes on at that velocity (a period that straddles the end).
+  const control::Demand later = release.at(release.duration_s() + 1e-4);
+  EXPECT_NEAR(later.position_m, end.position_m + end.velocity_m_s * 1e-4, 1e-15);
+  release.plan(control::Demand{0.05, 0.32, 29.0, 0.0}, kJerk);
+  EXPECT_EQ(release.duration_s(), 0.0);
+}
+
 TEST(BrakeProfile, CruiseBrakeMatchesTheClosedForm) {
   // From 0.4 m/s, a = 0: t = v/D + D/J, distance v t / 2 (trapezoid); below D^2/J the
   // deceleration peaks at sqrt(J v): t = 2 sqrt(v/J), distance v sqrt(v/J).

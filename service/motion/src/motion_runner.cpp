@@ -58,7 +58,11 @@ void MotionRunner::abort(const char* reason) {
 void MotionRunner::drive_generator(const control::Demand& from, double target_m, const Caps& caps) {
   drive_ = Drive::kGenerator;
   generator_.set_limit_caps(caps);
-  generator_.reset(from);
+  // A large acceleration (a fast sine's) is released first with a raised jerk (stopping.hpp);
+  // the generator takes over from there.
+  release_.plan(from, params_.trajectory.jerk_limit_m_s3);
+  release_elapsed_s_ = 0.0;
+  if (release_.duration_s() == 0.0) generator_.reset(from);
   output_ = from;
   target_m_ = target_m;
   complete_at_rest_ = false;
@@ -238,6 +242,12 @@ const control::Demand& MotionRunner::step(std::int64_t now_ns, double dt_s,
   if (due(now_ns)) begin(now_ns, dt_s, from);
   switch (drive_) {
     case Drive::kGenerator:
+      if (release_elapsed_s_ < release_.duration_s()) {
+        release_elapsed_s_ += dt_s;
+        output_ = release_.at(release_elapsed_s_);
+        if (release_elapsed_s_ >= release_.duration_s()) generator_.reset(output_);
+        break;
+      }
       // Exactly at rest on the target (most of HOLD), the generator would stay there.
       if (output_.position_m != target_m_ || output_.velocity_m_s != 0.0 ||
           output_.acceleration_m_s2 != 0.0 || output_.jerk_m_s3 != 0.0) {

@@ -16,6 +16,41 @@ control::Demand advance(const control::Demand& s, double jerk, double t) {
 
 }  // namespace
 
+double release_jerk_m_s3(double acceleration_m_s2, double deceleration_m_s2, double jerk_m_s3) {
+  const double free =
+      std::max(deceleration_m_s2, std::sqrt(2.0 * jerk_m_s3 * kMaxBrakeSpeedGain_m_s));
+  const double ratio = acceleration_m_s2 / free;
+  return jerk_m_s3 * std::max(1.0, ratio * ratio);
+}
+
+void AccelerationRelease::plan(const control::Demand& state, double jerk_m_s3) {
+  start_ = state;
+  start_.jerk_m_s3 = 0.0;
+  const double a = state.acceleration_m_s2;
+  const double free = std::sqrt(2.0 * jerk_m_s3 * kMaxBrakeSpeedGain_m_s);
+  if (std::abs(a) <= free) {
+    duration_s_ = 0.0;
+    jerk_m_s3_ = 0.0;
+    return;
+  }
+  const double j = release_jerk_m_s3(a, 0.0, jerk_m_s3);
+  jerk_m_s3_ = -std::copysign(j, a);
+  duration_s_ = std::abs(a) / j;
+}
+
+control::Demand AccelerationRelease::at(double t_s) const {
+  if (t_s < duration_s_) return advance(start_, jerk_m_s3_, std::max(t_s, 0.0));
+  control::Demand end = advance(start_, jerk_m_s3_, duration_s_);
+  end.acceleration_m_s2 = duration_s_ > 0.0 ? 0.0 : start_.acceleration_m_s2;
+  end.jerk_m_s3 = 0.0;
+  if (t_s > duration_s_) {  // on at the end's velocity
+    const double extra = t_s - duration_s_;
+    end.position_m += end.velocity_m_s * extra + end.acceleration_m_s2 * extra * extra / 2;
+    end.velocity_m_s += end.acceleration_m_s2 * extra;
+  }
+  return end;
+}
+
 void BrakeProfile::plan(const control::Demand& state, double deceleration_m_s2, double jerk_m_s3) {
   // Normalised so that the motion to brake is positive.
   const double sign = state.velocity_m_s != 0.0 ? std::copysign(1.0, state.velocity_m_s)
@@ -25,8 +60,7 @@ void BrakeProfile::plan(const control::Demand& state, double deceleration_m_s2, 
   const double d = deceleration_m_s2;
   // A large acceleration (a fast sine's) is taken off with the jerk raised so that the speed
   // it adds meanwhile stays within what an acceleration of max(D, the free one) adds.
-  const double free = std::max(d, std::sqrt(2.0 * jerk_m_s3 * kMaxBrakeSpeedGain_m_s));
-  const double j = jerk_m_s3 * std::max(1.0, (a / free) * (a / free));
+  const double j = release_jerk_m_s3(a, d, jerk_m_s3);
   std::array<double, 3> durations{};
   std::array<double, 3> jerks{};
   const bool comes_to_rest = !(a < 0.0 && v < a * a / (2 * j));

@@ -157,6 +157,8 @@ class MotionRunner {
   std::int64_t length_ns_ = 0;      // the segment's length (0: endless)
   SineSegment segment_;
   BrakeProfile brake_;
+  AccelerationRelease release_;  // before the generator takes over from a large acceleration
+  double release_elapsed_s_ = 0.0;
   double brake_deceleration_m_s2_ = 0.0;
   double brake_elapsed_s_ = 0.0;
 

@@ -37,6 +37,27 @@ namespace isa::motion {
 // stream) are braked with a raised jerk.
 inline constexpr double kMaxBrakeSpeedGain_m_s = 0.225;
 
+// The jerk that takes `acceleration_m_s2` off without gaining more speed than an acceleration
+// of max(`deceleration_m_s2`, sqrt(2 J kMaxBrakeSpeedGain_m_s)) would at `jerk_m_s3` (J):
+// J itself below that, J (a / that)^2 above.
+double release_jerk_m_s3(double acceleration_m_s2, double deceleration_m_s2, double jerk_m_s3);
+
+// AccelerationRelease: the acceleration taken to zero at release_jerk_m_s3(a0, 0, J), position
+// and velocity continuous, before a drive that starts from rest acceleration takes over (the
+// trajectory generator at its jerk limit from a fast sine's 112 m/s^2 first gained
+// a0^2/(2J) = 3.1 m/s; now at most kMaxBrakeSpeedGain_m_s). A no-op below the free acceleration.
+class AccelerationRelease {
+ public:
+  void plan(const control::Demand& state, double jerk_m_s3);
+  control::Demand at(double t_s) const;
+  double duration_s() const { return duration_s_; }
+
+ private:
+  control::Demand start_;
+  double jerk_m_s3_ = 0.0;
+  double duration_s_ = 0.0;
+};
+
 class BrakeProfile {
  public:
   // Plans from `state` (its jerk is ignored) with deceleration and jerk limits (> 0).
