@@ -12,6 +12,7 @@
 #include <string>
 
 #include "isa/sim/study.hpp"
+#include "summary.hpp"
 
 namespace isa::sim {
 namespace {
@@ -78,13 +79,7 @@ class Report {
     return s_.at("paper").at(id).at("source").get<std::string>();
   }
   const json* run(const std::string& item, const std::string& label, double parameter) const {
-    for (const json& r : s_.at("results")) {
-      if (r.at("item") == item && r.at("label") == label &&
-          std::abs(r.at("parameter").get<double>() - parameter) < 1e-6) {
-        return &r;
-      }
-    }
-    return nullptr;
+    return study::find_run(s_, item, label, parameter);
   }
   std::string overshoot_at(const std::string& item, const std::string& label, double m) const {
     const json* r = run(item, label, m);

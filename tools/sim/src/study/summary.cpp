@@ -1,5 +1,6 @@
 #include "summary.hpp"
 
+#include <cmath>
 #include <numbers>
 #include <stdexcept>
 
@@ -269,6 +270,17 @@ json summarize(const Context& context, const Provenance& provenance, const Resul
   j["simulation_wall_time_s"] = results.simulation_wall_time_s;
   j["verdicts"] = verdicts(j);
   return j;
+}
+
+const nlohmann::json* find_run(const nlohmann::json& summary, const std::string& item,
+                               const std::string& label, double parameter) {
+  for (const nlohmann::json& r : summary.at("results")) {
+    if (r.at("item") == item && r.at("label") == label &&
+        std::abs(r.at("parameter").get<double>() - parameter) < 1e-6) {
+      return &r;
+    }
+  }
+  return nullptr;
 }
 
 }  // namespace isa::sim::study

@@ -16,6 +16,11 @@ struct Provenance {
   std::string git_revision;       // of the build (configure time)
 };
 
+// The run of `item` with `label` at `parameter` (within 1e-6) in the summary's "results", or
+// nullptr (the report and the verdicts look runs up the same way).
+const nlohmann::json* find_run(const nlohmann::json& summary, const std::string& item,
+                               const std::string& label, double parameter);
+
 nlohmann::json summarize(const Context& context, const Provenance& provenance,
                          const Results& results);
 

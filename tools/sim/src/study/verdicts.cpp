@@ -5,6 +5,8 @@
 #include <optional>
 #include <string>
 
+#include "summary.hpp"
+
 namespace isa::sim::study {
 namespace {
 
@@ -37,13 +39,7 @@ class Figures {
     return s_.at(plant).at(controller).at("step_unstable").get<bool>();
   }
   const json* run(const std::string& item, const std::string& label, double parameter) const {
-    for (const json& r : s_.at("results")) {
-      if (r.at("item") == item && r.at("label") == label &&
-          std::abs(r.at("parameter").get<double>() - parameter) < 1e-6) {
-        return &r;
-      }
-    }
-    return nullptr;
+    return find_run(s_, item, label, parameter);
   }
   std::optional<double> run_value(const std::string& item, const std::string& label,
                                   double parameter, const char* field) const {
