@@ -4,11 +4,10 @@
 #include <cmath>
 
 #include "isa/plant/simulated_plant.hpp"
+#include "isa/sim/streamed_loop.hpp"
 
 namespace isa::control::testing {
 namespace {
-
-constexpr std::int64_t kPeriod_ns = 100'000;
 
 loop::ClosedLoopParams loop_params(const LoopConfig& config) {
   loop::ClosedLoopParams params;
@@ -45,24 +44,16 @@ loop::TuningCommand tuning_command(const LoopConfig& config, const loop::ActiveT
 LoopTrace run_loop(const LoopConfig& config) {
   plant::SimulatedPlant plant(config.plant, config.start_position_m);
   plant.set_external_force(config.external_force_N);
-  plant.activate();
   loop::ClosedLoop loop(plant, loop_params(config));
-  loop.inbox().try_push(loop::ModeCommand{service::State::kHold, 1, 0.0});
-  loop.inbox().try_push(loop::ModeCommand{service::State::kActive, 2, 0.0});
-  loop.inbox().try_push(loop::SetpointCommand{setpoint_at(config, 0), 0});
+  sim::StreamedLoop streamed(plant, loop,
+                             [&](std::int64_t t_ns) { return setpoint_at(config, t_ns); });
   const double dt = plant.control_period_s();
   const auto periods = static_cast<long>(std::lround(config.duration_s / dt));
   LoopTrace trace;
   for (long i = 0; i < periods; ++i) {
-    const std::int64_t now_ns = i * kPeriod_ns;
     const double t = static_cast<double>(i) * dt;
     if (config.on_period) config.on_period(t, loop);
-    loop.inbox().try_push(loop::SetpointCommand{setpoint_at(config, now_ns + kPeriod_ns), now_ns});
-    rt::CycleInfo cycle;
-    cycle.cycle = static_cast<std::uint64_t>(i);
-    cycle.scheduled_ns = now_ns;
-    const loop::LoopSample& out = loop.step(cycle);
-    plant.advance();  // to the end of the period, for the true state
+    const loop::LoopSample& out = streamed.step(i);
     trace.time_s.push_back(t + dt);
     trace.position_m.push_back(plant.state()[plant::kPistonPosition]);
     trace.demand_m.push_back(out.demand.position_m);

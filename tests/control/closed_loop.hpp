@@ -1,8 +1,8 @@
 // Test harness: the service's closed loop (isa/loop/closed_loop.hpp) on the simulated plant,
-// in simulated time, as the daemon and isa-sim run it: the controllers see only the sensor
-// frame and their nominal model. The demand is either planned (a function with its
-// derivatives, streamed as feed-forward setpoints one period ahead: exact at every period)
-// or a raw setpoint through the tuning's demand source.
+// in simulated time, driven as isa-sim drives it (isa/sim/streamed_loop.hpp): the controllers
+// see only the sensor frame and their nominal model. The demand is either planned (a
+// function with its derivatives, sent as feed-forward setpoints: exact at every period) or
+// a raw setpoint through the tuning's demand source.
 #pragma once
 
 #include <functional>

@@ -10,6 +10,7 @@ add_library(isa_sim
   src/scenario.cpp
   src/runner.cpp
   src/stimulus.cpp
+  src/streamed_loop.cpp
   src/parallel.cpp
   src/plots.cpp
   src/study/paper.cpp

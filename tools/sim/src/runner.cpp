@@ -12,6 +12,7 @@
 #include "isa/loop/closed_loop.hpp"
 #include "isa/plant/simulated_plant.hpp"
 #include "isa/signal/frequency_response_fit.hpp"
+#include "isa/sim/streamed_loop.hpp"
 #include "stimulus.hpp"
 
 namespace isa::sim {
@@ -127,11 +128,11 @@ RunResult run_scenario(const Scenario& scenario, bool keep_trace) {
   const plant::PlantParams plant_p = plant_params(scenario);
   const plant::PlantParams nominal_p = nominal_params(scenario);
   plant::SimulatedPlant plant(plant_p, scenario.start_position_m);
-  plant.activate();
   const Stimulus stimulus(scenario);
   loop::ClosedLoop loop(plant, closed_loop_params(scenario, plant_p, nominal_p, stimulus));
+  // The loop closes at the start position and follows the stimulus (stimulus.hpp).
+  StreamedLoop streamed(plant, loop, [&](std::int64_t t_ns) { return stimulus.setpoint(t_ns); });
   const double dt = plant.control_period_s();
-  const auto period_ns = std::llround(dt * 1e9);
   const DemandSpec& d = scenario.demand;
   const std::vector<Stimulus::Segment>& segments = stimulus.segments();
 
@@ -152,19 +153,9 @@ RunResult run_scenario(const Scenario& scenario, bool keep_trace) {
   double error_sq = 0.0;
   long error_count = 0;
   bool diverged = false;
-  // The loop closes at the start position (HOLD, then ACTIVE) and follows the stimulus, each
-  // setpoint sent one period ahead (stimulus.hpp).
-  loop.inbox().try_push(loop::ModeCommand{service::State::kHold, 1, 0.0});
-  loop.inbox().try_push(loop::ModeCommand{service::State::kActive, 2, 0.0});
-  loop.inbox().try_push(loop::SetpointCommand{stimulus.setpoint(0), 0});
   for (long i = 0; i < periods; ++i) {
     const double t = static_cast<double>(i) * dt;
-    const std::int64_t now_ns = i * period_ns;
-    loop.inbox().try_push(loop::SetpointCommand{stimulus.setpoint(now_ns + period_ns), now_ns});
-    rt::CycleInfo cycle;
-    cycle.cycle = static_cast<std::uint64_t>(i);
-    cycle.scheduled_ns = now_ns;
-    const loop::LoopSample& out = loop.step(cycle);
+    const loop::LoopSample& out = streamed.step(i);  // the plant is then at t + dt
     if (out.active_faults != 0 && sum.first_fault == 0) {
       sum.first_fault = out.active_faults;
       sum.first_fault_time_s = t;
@@ -186,9 +177,6 @@ RunResult run_scenario(const Scenario& scenario, bool keep_trace) {
       row.linear_acceleration_m = out.linear.acceleration_term_m;
       row.spool_saturated = out.linear.spool_saturated;
     }
-    // The plant to the end of the period, for its true state (the loop's next read finds the
-    // period done: catch-up is the backend's, nothing is left to integrate).
-    plant.advance();
     const double raw = stimulus.raw_m(t);
     const control::StateEstimate& estimate = out.estimate;
     const plant::StateVector& x = plant.state();
