@@ -8,49 +8,16 @@
 #include <vector>
 
 #include "isa/plant/fault_injecting_backend.hpp"
-#include "isa/plant/simulated_plant.hpp"
-#include "isa/service/closed_loop_params.hpp"
-#include "isa/service/service_config.hpp"
 #include "loop_fixture.hpp"
-#include "sample_config.hpp"
 
 namespace isa::loop {
 namespace {
 
-class InjectedLoop {
- public:
-  explicit InjectedLoop(std::vector<plant::ScriptedFault> script,
-                        const plant::FaultInjectingBackend::Params& random = {})
-      : config_(service::parse_service_config(daemon::testing::sample_config_text(), "test", ".")),
-        plant_(config_.actuators.at(0).plant),
-        injector_(plant_, random, std::move(script)),
-        loop_(injector_, service::closed_loop_params(config_.actuators.at(0), config_.rt)) {
-    injector_.activate();
-    std::uint64_t epoch = 0;
-    for (service::State s :
-         {service::State::kDisabled, service::State::kHold, service::State::kActive}) {
-      loop_.inbox().try_push(ModeCommand{s, ++epoch, 2.0});
-      run(100);
-    }
-  }
-  void run(int cycles) {
-    for (int i = 0; i < cycles; ++i) {
-      rt::CycleInfo info;
-      info.cycle = ++cycle_;
-      info.scheduled_ns = static_cast<std::int64_t>(cycle_) * 100'000;
-      loop_.step(info);
-    }
-  }
-  ClosedLoop& loop() { return loop_; }
-  plant::FaultInjectingBackend& injector() { return injector_; }
-
- private:
-  service::ServiceConfig config_;
-  plant::SimulatedPlant plant_;
-  plant::FaultInjectingBackend injector_;
-  ClosedLoop loop_;
-  std::uint64_t cycle_ = 0;
-};
+// The loop on the plant through the injector, brought to ACTIVE (100 cycles in each state).
+testing::LoopFixture injected(std::vector<plant::ScriptedFault> script,
+                              const plant::FaultInjectingBackend::Params& random = {}) {
+  return testing::LoopFixture({}, {}, 0, true, testing::Injection{std::move(script), random});
+}
 
 plant::ScriptedFault scripted(plant::InjectedFault kind, std::uint64_t first, std::uint64_t n) {
   plant::ScriptedFault fault;
@@ -65,8 +32,9 @@ constexpr std::uint64_t kAt = 1000;  // well into ACTIVE (300 cycles of set-up)
 TEST(LinkFault, NineMissedFramesAreCountedTenLatchTheBackendLinkFaultWithTheSafeState) {
   for (const std::uint64_t missed : {9u, 10u}) {
     SCOPED_TRACE("missed " + std::to_string(missed));
-    InjectedLoop fx({scripted(plant::InjectedFault::kDrop, kAt, missed)});
-    fx.run(1100);
+    testing::LoopFixture fx = injected({scripted(plant::InjectedFault::kDrop, kAt, missed)});
+    fx.activate(0.01);
+    fx.run_cycles(1100);
     const bool faulted = missed >= 10;
     EXPECT_EQ(fx.loop().fault_latched(), faulted);
     EXPECT_EQ(fx.loop().link().counts().stale, missed);
@@ -84,18 +52,20 @@ TEST(LinkFault, NineMissedFramesAreCountedTenLatchTheBackendLinkFaultWithTheSafe
 }
 
 TEST(LinkFault, ADeviceStatusFaultTripsAtOnce) {
-  InjectedLoop fx({scripted(plant::InjectedFault::kDeviceFault, kAt, 1)});
-  fx.run(int{kAt} - 300);  // up to the read before it
+  testing::LoopFixture fx = injected({scripted(plant::InjectedFault::kDeviceFault, kAt, 1)});
+  fx.activate(0.01);
+  fx.run_cycles(int{kAt} - 300);  // up to the read before it
   EXPECT_FALSE(fx.loop().fault_latched());
-  fx.run(1);
+  fx.run_cycles(1);
   EXPECT_TRUE(fx.loop().fault_latched());
   EXPECT_EQ(fx.loop().latched_faults(), service::bit(service::Fault::kBackendLink));
   EXPECT_EQ(fx.loop().sample().spool_command_m, 0.0);
 }
 
 TEST(LinkFault, ANonFiniteChannelIsThatSensorsFault) {
-  InjectedLoop fx({scripted(plant::InjectedFault::kCorruptNonFinite, kAt, 1)});
-  fx.run(1000);
+  testing::LoopFixture fx = injected({scripted(plant::InjectedFault::kCorruptNonFinite, kAt, 1)});
+  fx.activate(0.01);
+  fx.run_cycles(1000);
   EXPECT_EQ(fx.loop().latched_faults() & service::bit(service::Fault::kPositionSensor),
             service::bit(service::Fault::kPositionSensor));
   EXPECT_EQ(fx.loop().latched_faults() & service::bit(service::Fault::kBackendLink), 0u);
@@ -125,8 +95,9 @@ TEST(LinkFault, TheLoopCountsWhatTheInjectorDid) {
     random.delay_rate = 0.002;
     random.delay_cycles = 3;
     random.delay_duration_cycles = 5;
-    InjectedLoop fx({}, random);
-    fx.run(20'000);
+    testing::LoopFixture fx = injected({}, random);
+    fx.activate(0.01);
+    fx.run_cycles(20'000);
     const plant::InjectionCounts& injected = fx.injector().counts();
     EXPECT_GT(injected.dropped, 0u);
     EXPECT_EQ(fx.loop().link().counts().stale, injected.stale);

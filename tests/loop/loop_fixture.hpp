@@ -4,9 +4,13 @@
 
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "isa/loop/closed_loop.hpp"
+#include "isa/plant/fault_injecting_backend.hpp"
 #include "isa/plant/simulated_plant.hpp"
 #include "isa/service/closed_loop_params.hpp"
 #include "isa/service/service_config.hpp"
@@ -16,21 +20,34 @@ namespace isa::loop::testing {
 
 inline constexpr std::int64_t kPeriod_ns = 100'000;
 
+// Faults to inject between the loop and the plant (plant::FaultInjectingBackend).
+struct Injection {
+  std::vector<plant::ScriptedFault> script;
+  plant::FaultInjectingBackend::Params random;
+};
+
 class LoopFixture {
  public:
   // The sample configuration with `pattern` replaced by `replacement` (sample_config.hpp).
-  // `activate`: false leaves the backend inactive (its reads are kLost).
+  // `activate`: false leaves the backend inactive (its reads are kLost). `injection`: the
+  // loop reads the plant through a fault-injecting backend.
   explicit LoopFixture(const std::string& pattern = {}, const std::string& replacement = {},
-                       std::int64_t max_stall_ns = 0, bool activate = true)
+                       std::int64_t max_stall_ns = 0, bool activate = true,
+                       std::optional<Injection> injection = std::nullopt)
       : config_(service::parse_service_config(
             daemon::testing::sample_config_text(pattern, replacement), "test", ".")),
         plant_(actuator().plant),
-        loop_(plant_, params(max_stall_ns)) {
-    if (activate) plant_.activate();
+        injector_(injection
+                      ? std::optional<plant::FaultInjectingBackend>(
+                            std::in_place, plant_, injection->random, std::move(injection->script))
+                      : std::nullopt),
+        loop_(backend(), params(max_stall_ns)) {
+    if (activate) backend().activate();
   }
 
   const service::ActuatorConfig& actuator() const { return config_.actuators.at(0); }
   plant::SimulatedPlant& plant() { return plant_; }
+  plant::FaultInjectingBackend& injector() { return *injector_; }
   ClosedLoop& loop() { return loop_; }
   std::int64_t now_ns() const { return static_cast<std::int64_t>(cycle_) * kPeriod_ns; }
   std::uint64_t cycle() const { return cycle_; }
@@ -47,8 +64,10 @@ class LoopFixture {
   }
   // `seconds` of cycles; the last sample.
   LoopSample run(double seconds) {
+    return run_cycles(static_cast<int>(std::lround(seconds / 100e-6)));
+  }
+  LoopSample run_cycles(int cycles) {
     LoopSample sample = loop_.sample();
-    const auto cycles = static_cast<int>(std::lround(seconds / 100e-6));
     for (int i = 0; i < cycles; ++i) sample = step();
     return sample;
   }
@@ -69,6 +88,10 @@ class LoopFixture {
   std::uint64_t first_fault_cycle() const { return first_fault_cycle_; }
 
  private:
+  plant::ActuatorBackend& backend() {
+    if (injector_) return *injector_;
+    return plant_;
+  }
   loop::ClosedLoopParams params(std::int64_t max_stall_ns) const {
     loop::ClosedLoopParams p = service::closed_loop_params(actuator(), config_.rt);
     p.max_stall_ns = max_stall_ns;
@@ -77,6 +100,7 @@ class LoopFixture {
 
   service::ServiceConfig config_;
   plant::SimulatedPlant plant_;
+  std::optional<plant::FaultInjectingBackend> injector_;
   ClosedLoop loop_;
   std::uint64_t cycle_ = 0;
   std::uint64_t epoch_ = 0;
