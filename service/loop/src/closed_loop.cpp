@@ -63,7 +63,6 @@ void ClosedLoop::add_event(const motion::MotionEvent& event) {
 }
 
 void ClosedLoop::apply(const ModeCommand& mode) {
-  if (mode.epoch == mode_.epoch) return;
   const control::StateEstimate& estimate = sample_.estimate;
   if (mode_.state == service::State::kFault && mode.state == service::State::kDisabled) {
     // RESET succeeded (the non-RT side checked no cause is present): start afresh.
